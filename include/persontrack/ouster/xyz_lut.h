@@ -1,0 +1,26 @@
+// Per-pixel unit directions and offsets so that xyz = range * direction + offset (SDK formula).
+#pragma once
+
+#include <vector>
+
+#include "persontrack/ouster/lidar_scan.h"
+#include "persontrack/ouster/sensor_info.h"
+
+namespace persontrack::ouster {
+
+struct XYZLut {
+    int w = 0;
+    int h = 0;
+    // Row-major [row * w + col] of the STAGGERED image, 3 values per pixel, metres.
+    std::vector<double> direction;  // metres per metre of range
+    std::vector<double> offset;     // metres
+};
+
+// Sensor frame (lidar_to_sensor_transform applied), as the SDK's make_xyz_lut(info, false).
+XYZLut make_xyz_lut(const SensorInfo& info);
+
+// xyz (3 per pixel, metres) for every pixel of a staggered scan; range 0 gives (0,0,0).
+void cartesian(const LidarScan& scan, const XYZLut& lut, std::vector<double>& xyz);
+void cartesian(const LidarScan& scan, const XYZLut& lut, std::vector<float>& xyz);
+
+}  // namespace persontrack::ouster

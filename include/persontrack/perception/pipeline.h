@@ -1,0 +1,31 @@
+// The thesis's pipeline (Figure 4.1): movement detection + predicted ROIs -> voxelization ->
+// segmentation -> classification -> tracking. No sockets, files or threads.
+#pragma once
+
+#include <memory>
+
+#include "persontrack/perception/frame_result.h"
+#include "persontrack/perception/params.h"
+#include "persontrack/perception/scan_points.h"
+
+namespace persontrack::perception {
+
+class Pipeline {
+public:
+    explicit Pipeline(const PipelineParams& params);
+    ~Pipeline();
+    Pipeline(Pipeline&&) noexcept;
+    Pipeline& operator=(Pipeline&&) noexcept;
+
+    FrameResult process(const ScanPoints& scan);
+    // Takes new settings (SIGHUP); keeps tracks and the background model where possible.
+    void set_params(const PipelineParams& params);
+    // Forgets background and tracks (sensor restart).
+    void reset();
+
+private:
+    struct State;
+    std::unique_ptr<State> state_;
+};
+
+}  // namespace persontrack::perception
