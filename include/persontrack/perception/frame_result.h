@@ -24,6 +24,42 @@ struct TrackOutput {
 struct StageTimings {  // milliseconds
     double voxelize = 0, background = 0, segmentation = 0, classification = 0, tracking = 0,
            total = 0;
+    double background_build = 0;  // model creation/calibration work in this scan (0 afterwards)
+};
+
+// Per-pixel label of the debug output (destaggered image order).
+enum class PointLabel : uint8_t { None = 0, Background = 1, Moving = 2, Person = 3, Ground = 4 };
+
+// One weak classifier's opinion: +1 person, -1 background, 0 abstains.
+struct Votes {
+    int shape = 0, normals = 0, shadow = 0;
+    float person_score = 0, background_score = 0;
+    float normal_share = 0;  // the largest horizontal normal share seen by the normals voter
+};
+
+struct DebugVoxel {
+    float x = 0, y = 0, z = 0;         // centre (search point)
+    float sx = 0, sy = 0, sz = 0;      // dimensions, m
+    float nx = 0, ny = 0, nz = 0;      // normal
+    int points = 0;
+    int object = -1;  // index into DebugFrame::objects, -1 if in none
+};
+
+struct DebugObject {
+    float x = 0, y = 0, z = 0;  // centroid
+    float width = 0, length = 0, height = 0;
+    int points = 0;
+    Votes votes;
+    bool person = false;
+    int track_id = 0;  // 0 when not assigned
+    std::vector<int> voxels;  // indices into DebugFrame::voxels
+};
+
+struct DebugFrame {
+    std::vector<DebugVoxel> voxels;
+    std::vector<DebugObject> objects;
+    std::vector<PointLabel> point_labels;  // h * w, empty unless debug
+    int w = 0, h = 0;
 };
 
 struct FrameResult {
@@ -36,6 +72,9 @@ struct FrameResult {
     int moving_points = 0;
     int moving_voxels = 0;
     int objects = 0;
+    int persons = 0;            // objects classified person this scan
+    int background_voxels = 0;  // size of the background model
+    DebugFrame debug;           // filled only when PipelineParams::debug
 };
 
 }  // namespace persontrack::perception

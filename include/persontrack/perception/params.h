@@ -1,4 +1,5 @@
 // Every number of the method, with the thesis's values as defaults (see config/persontrack.yaml).
+// Field names are the keys of the `pipeline:` YAML section (e.g. pipeline.voxel.radius); keep them.
 #pragma once
 
 #include <string>
@@ -6,44 +7,86 @@
 namespace persontrack::perception {
 
 struct VoxelParams {
-    float radius = 0.2f;          // r: voxels span at most 2r = 0.4 m
-    int min_points = 3;           // minimum density of a moving voxel
-    float ground_normal_z = 0.9f; // |n_z| above this near the floor marks ground
+    float radius = 0.2f;           // m, r: a voxel holds points within r of its search point (<= 2r)
+    int min_points = 3;            // points, minimum density of a moving voxel (Alg. 2)
+    float min_range = 0.3f;        // m, returns closer than this (sensor mount, dust) are ignored
+    float ground_normal_z = 0.9f;  // |n_z| above this (near the floor) marks a ground voxel
+    float ground_max_height = 0.3f;  // m above the estimated floor within which flat voxels are ground
+    float floor_band = 0.06f;      // m above the floor where any voxel is ground (noisy normals)
 };
 
 struct BackgroundParams {
-    int calibration_scans = 4;  // scans after the first that refine the model
+    int calibration_scans = 4;     // scans after the first that refine the model (4.2.1)
+    float radius_factor = 2.0f;    // points within radius_factor * r of a background voxel centre are static
+    bool retire_see_through = true;  // drop background voxels that the sensor now sees through
+    float see_through_margin = 0.4f; // m, range beyond a voxel's own range that counts as seen-through
+    float see_through_share = 0.6f;  // share of a voxel's pixels seen through in one scan
+    int retire_scans = 5;          // consecutive seen-through scans before the voxel is retired
+};
+
+struct SegmentationParams {
+    float link_margin = 0.1f;      // m added to w_D (eq. 4.1) so voxels separated by one beam gap link
+    float link_gap_beams = 1.3f;   // beam spacings at the voxel's range also added to w_D
+    float intensity_min_sigma = 8.0f;     // signal counts, floor of sqrt(w_I) (single-point voxels)
+    float reflectivity_min_sigma = 4.0f;  // reflectivity units, floor of sqrt(w_R)
+    bool use_intensity = true;     // apply eq. 4.2
+    bool use_reflectivity = true;  // apply eq. 4.3
 };
 
 struct ClassifierParams {
-    float max_height = 2.3f;
-    float min_height = 0.4f;
-    float max_width = 1.8f;
-    float normals_share = 0.72f;  // mean |n_x| or |n_y| above this votes background
-    float shape_weight = 1.0f, normals_weight = 1.0f, shadow_weight = 1.0f;
+    float max_height = 2.3f;    // m, tallest person
+    float min_height = 1.0f;    // m, shortest upright (or chopped-by-FOV) person
+    float max_width = 1.8f;     // m, arms fully extended
+    float max_length = 1.0f;    // m, the short horizontal side of a person
+    float max_aspect = 1.2f;    // width may exceed height at most by this factor
+    int min_points = 8;         // points, objects smaller than this vote background by shape
+    float normals_share = 0.72f;  // mean |n_x| or |n_y| share above this votes background
+    bool normals_rotation_invariant = true;  // measure the share along the object's own wall axis
+    bool shadow = true;         // run the shadow voter
+    float shadow_overlap = 0.5f;  // share of an object's azimuth span inside a closer object's shadow
+    float shadow_margin_deg = 1.0f;  // deg widening the occluder's angular span
+    float shape_weight = 1.0f, normals_weight = 1.0f, shadow_weight = 1.0f;  // vote weights
 };
 
 struct TrackerParams {
-    int confirm_hits = 3;     // Track Threshold
-    int confirm_window = 3;   // scans allowed to reach it
-    float gate_m = 0.5f;      // max inter-scan translation at 10 Hz, scaled by frame period
-    int max_missed = 20;
-    int history = 30;
-    float recover_gate_m = 0.5f;
-    float roi_radius_m = 0.8f;
+    int confirm_hits = 3;      // Track Threshold: consecutive person classifications to confirm
+    int confirm_window = 3;    // scans a tentative track may take to reach it, then dropped
+    float gate_m = 0.5f;       // m, max inter-scan translation at 10 Hz, scaled by frame period
+    int max_missed = 20;       // scans without a person match before a track is deleted
+    int history = 30;          // past states kept per track
+    float recover_gate_m = 0.5f;  // m, gate around the constant-velocity prediction (Alg. 3)
+    float roi_radius_m = 0.8f;    // m, sphere around each predicted centre fed to movement detection
+    // Looser person conditions of recover by distance (Alg. 3, line 6).
+    float recover_max_height = 2.4f, recover_max_width = 2.0f, recover_max_length = 1.5f;  // m
+    float recover_min_height = 0.3f;  // m
+    int recover_min_points = 5;
+    // Future-work options (thesis ch. 6), named; "paper" preset keeps the method as written.
+    std::string prediction = "shift";  // "shift" (last shift), "history" (fit over kept states), "kalman"
+    std::string assignment = "gnn";    // "gnn" (greedy nearest) or "hungarian" (global)
+    bool gate_grows_with_missed = false;  // gate scales with (missed + 1), capped at 3x
+    bool recover_updates_centre = false;  // a recovered object also moves the track (damped)
+    bool coast_occluded = false;  // a missed track hidden behind something closer does not age
+    int max_coast = 30;           // scans a hidden track may coast on top of max_missed
+    float kalman_accel = 2.0f;    // m/s^2, process noise of the constant-velocity Kalman filter
+    float kalman_meas = 0.08f;    // m, measurement noise of a person centroid
 };
 
 struct PipelineParams {
     std::string preset = "default";  // "default" or "paper"
-    float frame_period_s = 0.1f;     // from the sensor mode
+    float frame_period_s = 0.1f;     // s, from the sensor mode (0.05 at 20 Hz)
     VoxelParams voxel;
     BackgroundParams background;
+    SegmentationParams segmentation;
     ClassifierParams classifier;
     TrackerParams tracker;
-    bool report_tentative = false;
+    bool report_tentative = false;  // also fill FrameResult::tentative
+    bool roi_skip_background_surface = true;  // ROIs add points in front of the background only
+    float roi_surface_margin = 0.15f;  // m a ROI point must lie in front of the background surface
+    bool debug = false;  // fill FrameResult::debug (objects, voxels, votes, point labels)
 };
 
 // "paper" reproduces the method as written; "default" is the best-measured configuration.
+// Unknown names throw std::invalid_argument naming the preset.
 PipelineParams preset_params(const std::string& name);
 
 }  // namespace persontrack::perception
