@@ -1,0 +1,56 @@
+// Bird's-eye pictures (PNG via libpng): a small drawing API in sensor-frame metres, so other
+// tools (e.g. perception debug labels) can colour points and boxes their own way.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace persontrack::sim {
+
+struct Rgb {
+    uint8_t r = 0, g = 0, b = 0;
+};
+
+// Maps sensor-frame (x forward, y left) to pixels: x grows up the image, y grows to the left.
+struct BevView {
+    double x_min = -1, x_max = 13;  // metres shown along x
+    double y_min = -7, y_max = 7;   // metres shown along y
+    double px_per_m = 40;
+    int width() const;
+    int height() const;
+    bool to_pixel(double x, double y, int& col, int& row) const;  // false when outside
+};
+
+class Canvas {
+public:
+    Canvas(const BevView& view, Rgb background = {255, 255, 255});
+    const BevView& view() const { return view_; }
+    int width() const { return w_; }
+    int height() const { return h_; }
+
+    void pixel(int col, int row, Rgb c);            // clipped
+    void point(double x, double y, Rgb c, int size = 1);  // size x size pixels
+    void line(double x0, double y0, double x1, double y1, Rgb c);
+    // Rectangle of width (across heading) and length (along heading) centred at (x, y).
+    void box(double x, double y, double width, double length, double heading, Rgb c);
+    void circle(double x, double y, double radius_m, Rgb c);
+    void grid(double step_m, Rgb c);  // lines every step metres
+    void sensor_marker(Rgb c);        // arrow at the origin pointing +x
+
+    // Throws std::runtime_error naming the file when it cannot be written.
+    void write_png(const std::string& path) const;
+    const std::vector<uint8_t>& rgb() const { return rgb_; }
+
+private:
+    BevView view_;
+    int w_, h_;
+    std::vector<uint8_t> rgb_;
+};
+
+// Height colour ramp for points: blue (low) .. red (high) over [z_lo, z_hi].
+Rgb height_colour(double z, double z_lo, double z_hi);
+// A distinct colour per object id (truth boxes, labels).
+Rgb id_colour(int id);
+
+}  // namespace persontrack::sim
