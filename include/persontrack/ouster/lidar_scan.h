@@ -11,17 +11,18 @@ struct LidarScan {
     int h = 0;  // pixels per column
 
     // Per pixel, row-major [row * w + col], staggered.
-    std::vector<uint32_t> range;          // mm, 0 = no return
-    std::vector<uint32_t> range2;         // second return (dual profile), else empty
+    std::vector<uint32_t> range;   // mm, 0 = no return
+    std::vector<uint32_t> range2;  // second return (dual profile), else empty
     std::vector<uint16_t> signal;
     std::vector<uint16_t> signal2;
     std::vector<uint8_t> reflectivity;
     std::vector<uint8_t> reflectivity2;
     std::vector<uint16_t> near_ir;
     std::vector<uint8_t> flags;
+    std::vector<uint8_t> flags2;  // second return's flags (dual profile), else empty
 
     // Per column.
-    std::vector<uint64_t> timestamp;      // ns
+    std::vector<uint64_t> timestamp;  // ns
     std::vector<uint16_t> measurement_id;
     std::vector<uint32_t> status;         // bit 0: column valid
     std::vector<uint32_t> encoder_count;  // LEGACY only, else 0

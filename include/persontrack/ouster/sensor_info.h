@@ -9,13 +9,16 @@
 namespace persontrack::ouster {
 
 enum class LidarProfile {
-    Legacy,                   // FW < 2.2 default: 16 columns per packet, column status word
-    RNG19_RFL8_SIG16_NIR16,   // single return, 12-byte channel blocks
-    RNG15_RFL8_NIR8,          // low data rate, 4-byte channel blocks
+    Legacy,                       // FW < 2.2 default: 16 columns per packet, column status word
+    RNG19_RFL8_SIG16_NIR16,       // single return, 12-byte channel blocks
+    RNG15_RFL8_NIR8,              // low data rate, 4-byte channel blocks
     RNG19_RFL8_SIG16_NIR16_DUAL,  // two returns, 16-byte channel blocks
 };
 
-enum class ImuProfile { Legacy };
+enum class ImuProfile {
+    Legacy,  // 48-byte packets
+    Other,   // a newer profile (e.g. ACCEL32_GYRO32_NMEA) this build does not decode
+};
 
 using Mat4 = std::array<double, 16>;  // row-major 4x4
 
@@ -24,13 +27,13 @@ constexpr Mat4 identity_mat4() { return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 
 struct SensorInfo {
     std::string prod_line;  // e.g. "OS-1-32-G"
     std::string prod_sn;
-    std::string fw_rev;     // build_rev / image_rev, e.g. "v2.1.1"
-    std::string lidar_mode; // e.g. "1024x10"
+    std::string fw_rev;          // build_rev / image_rev, e.g. "v2.1.1"
+    std::string lidar_mode;      // e.g. "1024x10"
     std::string timestamp_mode;  // e.g. "TIME_FROM_INTERNAL_OSC", "TIME_FROM_PTP_1588"
     uint32_t init_id = 0;
 
     // Data format.
-    int pixels_per_column = 0;   // H: 16/32/64/128
+    int pixels_per_column = 0;  // H: 16/32/64/128
     int columns_per_packet = 16;
     int columns_per_frame = 0;   // W: 512/1024/2048
     int frames_per_second = 10;  // 10 or 20, from lidar_mode
@@ -40,11 +43,11 @@ struct SensorInfo {
     ImuProfile udp_profile_imu = ImuProfile::Legacy;
 
     // Geometry.
-    std::vector<double> beam_altitude_angles;  // degrees, H entries
-    std::vector<double> beam_azimuth_angles;   // degrees, H entries
-    Mat4 beam_to_lidar_transform = identity_mat4();  // translation in mm
-    Mat4 lidar_to_sensor_transform = identity_mat4(); // translation in mm
-    Mat4 imu_to_sensor_transform = identity_mat4();   // translation in mm
+    std::vector<double> beam_altitude_angles;          // degrees, H entries
+    std::vector<double> beam_azimuth_angles;           // degrees, H entries
+    Mat4 beam_to_lidar_transform = identity_mat4();    // translation in mm
+    Mat4 lidar_to_sensor_transform = identity_mat4();  // translation in mm
+    Mat4 imu_to_sensor_transform = identity_mat4();    // translation in mm
     double lidar_origin_to_beam_origin_mm = 0.0;
 
     // UDP destination ports the sensor sends to (0 when unknown).

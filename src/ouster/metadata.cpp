@@ -1,0 +1,279 @@
+// Ouster metadata JSON -> SensorInfo, with the SDK's defaults for fields older firmware omits.
+#include "persontrack/ouster/metadata.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace persontrack::ouster {
+
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void fail(const std::string& field, const std::string& what) {
+    throw MetadataError("metadata field '" + field + "' " + what);
+}
+
+// A member lookup that tolerates a missing or non-object parent.
+const json* member(const json* obj, const char* key) {
+    if (obj == nullptr || !obj->is_object()) return nullptr;
+    auto it = obj->find(key);
+    return it == obj->end() || it->is_null() ? nullptr : &*it;
+}
+
+// First of the candidate (object, key) places that holds the field.
+struct Field {
+    const json* value = nullptr;
+    std::string name;
+};
+Field find(std::initializer_list<std::pair<const json*, std::string>> places) {
+    Field f;
+    for (const auto& [obj, key] : places) {
+        if (f.name.empty()) f.name = key;
+        if (const json* v = member(obj, key.substr(key.rfind('.') + 1).c_str())) {
+            f.value = v;
+            f.name = key;
+            return f;
+        }
+    }
+    return f;
+}
+
+double number(const Field& f) {
+    if (!f.value->is_number()) fail(f.name, "must be a number");
+    return f.value->get<double>();
+}
+
+int integer(const Field& f) {
+    if (!f.value->is_number_integer()) fail(f.name, "must be an integer");
+    const auto v = f.value->get<int64_t>();
+    if (v < -(int64_t(1) << 31) || v > (int64_t(1) << 31) - 1) fail(f.name, "is out of range");
+    return int(v);
+}
+
+std::string text(const Field& f) {
+    if (f.value->is_string()) return f.value->get<std::string>();
+    if (f.value->is_number_integer()) return std::to_string(f.value->get<int64_t>());
+    fail(f.name, "must be a string");
+}
+
+std::vector<double> numbers(const Field& f) {
+    if (!f.value->is_array()) fail(f.name, "must be an array of numbers");
+    std::vector<double> out;
+    out.reserve(f.value->size());
+    for (const json& v : *f.value) {
+        if (!v.is_number()) fail(f.name, "must be an array of numbers");
+        out.push_back(v.get<double>());
+    }
+    return out;
+}
+
+std::vector<int> integers(const Field& f) {
+    if (!f.value->is_array()) fail(f.name, "must be an array of integers");
+    std::vector<int> out;
+    out.reserve(f.value->size());
+    for (const json& v : *f.value) {
+        if (!v.is_number_integer()) fail(f.name, "must be an array of integers");
+        const auto x = v.get<int64_t>();
+        if (x < -65536 || x > 65536) fail(f.name, "has an out-of-range value");
+        out.push_back(int(x));
+    }
+    return out;
+}
+
+Mat4 mat4(const Field& f) {
+    const std::vector<double> v = numbers(f);
+    if (v.size() != 16) fail(f.name, "must hold 16 numbers (a row-major 4x4 matrix)");
+    Mat4 m;
+    for (int i = 0; i < 16; ++i) m[i] = v[i];
+    return m;
+}
+
+LidarProfile lidar_profile(const Field& f) {
+    const std::string s = text(f);
+    for (LidarProfile p :
+         {LidarProfile::Legacy, LidarProfile::RNG19_RFL8_SIG16_NIR16, LidarProfile::RNG15_RFL8_NIR8,
+          LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL})
+        if (s == to_string(p)) return p;
+    fail(f.name, "names an unsupported lidar profile \"" + s + "\"");
+}
+
+// The SDK's default_lidar_origin_to_beam_origin(prod_line).
+double default_beam_origin_mm(const std::string& prod_line) {
+    if (prod_line.rfind("OS-0-", 0) == 0) return 27.67;
+    if (prod_line.rfind("OS-1-", 0) == 0) return 15.806;
+    if (prod_line.rfind("OS-2-", 0) == 0) return 13.762;
+    return 12.163;  // gen-1 OS-1
+}
+
+// "1024x10" -> columns 1024, 10 Hz; false when it does not look like a mode.
+bool parse_mode(const std::string& mode, int& cols, int& fps) {
+    const auto x = mode.find('x');
+    if (x == std::string::npos) return false;
+    try {
+        cols = std::stoi(mode.substr(0, x));
+        fps = std::stoi(mode.substr(x + 1));
+    } catch (const std::exception&) {
+        return false;
+    }
+    return cols > 0 && fps > 0;
+}
+
+// FW 1.13 has no data_format; the SDK's default_data_format staggers in groups of four rows.
+std::vector<int> default_pixel_shift(int h, int w) {
+    const int step = w / 512 * 3;
+    std::vector<int> shift(h);
+    for (int r = 0; r < h; ++r) shift[r] = (3 - r % 4) * step;
+    return shift;
+}
+
+}  // namespace
+
+SensorInfo parse_metadata(const std::string& json_text) {
+    json root;
+    try {
+        root = json::parse(json_text);
+    } catch (const json::exception& e) {
+        throw MetadataError(std::string("metadata is not valid JSON: ") + e.what());
+    }
+    if (!root.is_object()) throw MetadataError("metadata must be a JSON object");
+
+    // Nested layout (FW >= 2.4 / SDK >= 0.7) groups fields; legacy keeps them at the top.
+    const json* r = &root;
+    const json* si = member(r, "sensor_info");
+    const json* cp = member(r, "config_params");
+    const json* bi = member(r, "beam_intrinsics");
+    const json* li = member(r, "lidar_intrinsics");
+    const json* ii = member(r, "imu_intrinsics");
+    const json* ldf = member(r, "lidar_data_format");
+    const json* df = member(r, "data_format");
+
+    SensorInfo info;
+    if (auto f = find({{si, "sensor_info.prod_line"}, {r, "prod_line"}}); f.value)
+        info.prod_line = text(f);
+    if (auto f = find({{si, "sensor_info.prod_sn"}, {r, "prod_sn"}}); f.value)
+        info.prod_sn = text(f);
+    if (auto f = find({{si, "sensor_info.build_rev"}, {r, "build_rev"}}); f.value)
+        info.fw_rev = text(f);
+    if (auto f = find({{si, "sensor_info.initialization_id"}, {r, "initialization_id"}}); f.value) {
+        const int64_t id = f.value->is_number_integer() ? f.value->get<int64_t>() : -1;
+        if (id < 0 || id > 0xffffff) fail(f.name, "must be an integer in [0, 2^24)");
+        info.init_id = uint32_t(id);
+    }
+    if (auto f = find({{cp, "config_params.timestamp_mode"}, {r, "timestamp_mode"}}); f.value)
+        info.timestamp_mode = text(f);
+
+    int mode_cols = 0;
+    if (auto f = find({{cp, "config_params.lidar_mode"}, {r, "lidar_mode"}}); f.value) {
+        info.lidar_mode = text(f);
+        if (!parse_mode(info.lidar_mode, mode_cols, info.frames_per_second))
+            fail(f.name, "must look like \"1024x10\"");
+    }
+
+    auto beam_alt =
+        find({{bi, "beam_intrinsics.beam_altitude_angles"}, {r, "beam_altitude_angles"}});
+    auto beam_az = find({{bi, "beam_intrinsics.beam_azimuth_angles"}, {r, "beam_azimuth_angles"}});
+    if (!beam_alt.value) fail(beam_alt.name, "is missing");
+    if (!beam_az.value) fail(beam_az.name, "is missing");
+    info.beam_altitude_angles = numbers(beam_alt);
+    info.beam_azimuth_angles = numbers(beam_az);
+
+    const json* fmt = ldf ? ldf : df;
+    const std::string fp = ldf ? "lidar_data_format." : "data_format.";
+    if (fmt) {
+        auto ppc = find({{fmt, fp + "pixels_per_column"}});
+        auto cpf = find({{fmt, fp + "columns_per_frame"}});
+        if (!ppc.value) fail(ppc.name, "is missing");
+        if (!cpf.value) fail(cpf.name, "is missing");
+        info.pixels_per_column = integer(ppc);
+        info.columns_per_frame = integer(cpf);
+        if (auto f = find({{fmt, fp + "columns_per_packet"}}); f.value)
+            info.columns_per_packet = integer(f);
+        if (auto f = find({{fmt, fp + "pixel_shift_by_row"}}); f.value)
+            info.pixel_shift_by_row = integers(f);
+        else
+            info.pixel_shift_by_row.assign(std::max(info.pixels_per_column, 0), 0);
+        if (auto f = find({{fmt, fp + "fps"}}); f.value) info.frames_per_second = integer(f);
+    } else {
+        // FW 1.13: no data_format; one row per calibrated beam, columns from lidar_mode.
+        if (mode_cols == 0) fail("lidar_mode", "is missing (and there is no data_format)");
+        info.pixels_per_column = int(info.beam_altitude_angles.size());
+        info.columns_per_frame = mode_cols;
+        info.pixel_shift_by_row = default_pixel_shift(info.pixels_per_column, mode_cols);
+    }
+    const int h = info.pixels_per_column, w = info.columns_per_frame;
+    if (h <= 0 || h > 256) fail(fp + "pixels_per_column", "must be in [1, 256]");
+    if (w <= 0 || w > 8192) fail(fp + "columns_per_frame", "must be in [1, 8192]");
+    if (info.columns_per_packet <= 0 || info.columns_per_packet > w)
+        fail(fp + "columns_per_packet", "must be in [1, columns_per_frame]");
+    if (int(info.pixel_shift_by_row.size()) != h)
+        fail(fp + "pixel_shift_by_row", "must have pixels_per_column entries");
+    if (int(info.beam_altitude_angles.size()) != h)
+        fail(beam_alt.name, "must have pixels_per_column entries");
+    if (int(info.beam_azimuth_angles.size()) != h)
+        fail(beam_az.name, "must have pixels_per_column entries");
+    info.column_window = {0, w - 1};
+    if (auto f = find({{fmt, fp + "column_window"}}); f.value) {
+        const std::vector<int> cw = integers(f);
+        if (cw.size() != 2) fail(f.name, "must hold two integers");
+        info.column_window = {cw[0], cw[1]};
+    }
+
+    if (auto f = find({{fmt, fp + "udp_profile_lidar"},
+                       {cp, "config_params.udp_profile_lidar"},
+                       {r, "udp_profile_lidar"}});
+        f.value)
+        info.udp_profile_lidar = lidar_profile(f);
+    if (auto f = find({{fmt, fp + "udp_profile_imu"},
+                       {cp, "config_params.udp_profile_imu"},
+                       {r, "udp_profile_imu"}});
+        f.value) {
+        const std::string s = text(f);
+        info.udp_profile_imu = s == "LEGACY" ? ImuProfile::Legacy : ImuProfile::Other;
+    }
+    if (auto f = find({{cp, "config_params.udp_port_lidar"}, {r, "udp_port_lidar"}}); f.value)
+        info.udp_port_lidar = integer(f);
+    if (auto f = find({{cp, "config_params.udp_port_imu"}, {r, "udp_port_imu"}}); f.value)
+        info.udp_port_imu = integer(f);
+    if (info.udp_port_lidar < 0 || info.udp_port_lidar > 65535)
+        fail("udp_port_lidar", "is out of range");
+    if (info.udp_port_imu < 0 || info.udp_port_imu > 65535) fail("udp_port_imu", "is out of range");
+
+    info.lidar_origin_to_beam_origin_mm = default_beam_origin_mm(info.prod_line);
+    if (auto f = find({{bi, "beam_intrinsics.lidar_origin_to_beam_origin_mm"},
+                       {r, "lidar_origin_to_beam_origin_mm"}});
+        f.value)
+        info.lidar_origin_to_beam_origin_mm = number(f);
+    info.beam_to_lidar_transform = identity_mat4();
+    info.beam_to_lidar_transform[3] = info.lidar_origin_to_beam_origin_mm;
+    if (auto f =
+            find({{bi, "beam_intrinsics.beam_to_lidar_transform"}, {r, "beam_to_lidar_transform"}});
+        f.value)
+        info.beam_to_lidar_transform = mat4(f);
+    info.lidar_to_sensor_transform = {-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 36.18, 0, 0, 0, 1};
+    if (auto f = find(
+            {{li, "lidar_intrinsics.lidar_to_sensor_transform"}, {r, "lidar_to_sensor_transform"}});
+        f.value)
+        info.lidar_to_sensor_transform = mat4(f);
+    info.imu_to_sensor_transform = {1, 0, 0, 6.253, 0, 1, 0, -11.775, 0, 0, 1, 7.645, 0, 0, 0, 1};
+    if (auto f =
+            find({{ii, "imu_intrinsics.imu_to_sensor_transform"}, {r, "imu_to_sensor_transform"}});
+        f.value)
+        info.imu_to_sensor_transform = mat4(f);
+    return info;
+}
+
+SensorInfo load_metadata(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw MetadataError(path + ": cannot open metadata file");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    try {
+        return parse_metadata(ss.str());
+    } catch (const MetadataError& e) {
+        throw MetadataError(path + ": " + e.what());
+    }
+}
+
+}  // namespace persontrack::ouster

@@ -1,0 +1,140 @@
+// Packet layouts per profile (ouster_client parsing.cpp offsets) and raw field accessors.
+#include "persontrack/ouster/packet_format.h"
+
+#include <array>
+#include <cstring>
+
+namespace persontrack::ouster {
+
+namespace {
+
+template <typename T>
+T load(const uint8_t* p) {
+    T v;
+    std::memcpy(&v, p, sizeof(T));  // packets are little-endian, as is every target we build for
+    return v;
+}
+
+size_t channel_size(LidarProfile profile) {
+    switch (profile) {
+        case LidarProfile::Legacy:
+            return 12;
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16:
+            return 12;
+        case LidarProfile::RNG15_RFL8_NIR8:
+            return 4;
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL:
+            return 16;
+    }
+    return 12;
+}
+
+}  // namespace
+
+PacketFormat make_packet_format(LidarProfile profile, int pixels_per_column, int columns_per_packet,
+                                int columns_per_frame) {
+    PacketFormat pf;
+    pf.profile = profile;
+    pf.pixels_per_column = pixels_per_column;
+    pf.columns_per_packet = columns_per_packet;
+    pf.columns_per_frame = columns_per_frame;
+    const bool legacy = profile == LidarProfile::Legacy;
+    pf.packet_header_size = legacy ? 0 : 32;
+    pf.col_header_size = legacy ? 16 : 12;
+    pf.channel_data_size = channel_size(profile);
+    pf.col_footer_size = legacy ? 4 : 0;
+    pf.packet_footer_size = legacy ? 0 : 32;
+    pf.col_size =
+        pf.col_header_size + pf.channel_data_size * size_t(pixels_per_column) + pf.col_footer_size;
+    pf.lidar_packet_size =
+        pf.packet_header_size + pf.col_size * size_t(columns_per_packet) + pf.packet_footer_size;
+    pf.dual = profile == LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL;
+    return pf;
+}
+
+PacketFormat make_packet_format(const SensorInfo& info) {
+    return make_packet_format(info.udp_profile_lidar, info.pixels_per_column,
+                              info.columns_per_packet, info.columns_per_frame);
+}
+
+bool profile_for_packet_size(size_t size, int pixels_per_column, int columns_per_packet,
+                             LidarProfile& out) {
+    for (LidarProfile p :
+         {LidarProfile::Legacy, LidarProfile::RNG19_RFL8_SIG16_NIR16, LidarProfile::RNG15_RFL8_NIR8,
+          LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL}) {
+        if (make_packet_format(p, pixels_per_column, columns_per_packet, 0).lidar_packet_size ==
+            size) {
+            out = p;
+            return true;
+        }
+    }
+    return false;
+}
+
+LidarPacketHeader read_packet_header(const PacketFormat& pf, const uint8_t* packet) {
+    LidarPacketHeader h;
+    if (pf.profile == LidarProfile::Legacy) return h;
+    h.packet_type = load<uint16_t>(packet + 0);
+    h.frame_id = load<uint16_t>(packet + 2);
+    h.init_id = load<uint32_t>(packet + 4) & 0x00ffffffu;
+    h.prod_sn = load<uint64_t>(packet + 7) & 0x000000ffffffffffull;
+    h.countdown_thermal_shutdown = packet[16];
+    h.countdown_shot_limiting = packet[17];
+    h.thermal_shutdown = packet[18] & 0x0f;
+    h.shot_limiting = packet[19] & 0x0f;
+    return h;
+}
+
+const uint8_t* nth_col(const PacketFormat& pf, int n, const uint8_t* packet) {
+    return packet + pf.packet_header_size + size_t(n) * pf.col_size;
+}
+
+uint64_t col_timestamp(const PacketFormat&, const uint8_t* col) { return load<uint64_t>(col); }
+
+uint16_t col_measurement_id(const PacketFormat&, const uint8_t* col) {
+    return load<uint16_t>(col + 8);
+}
+
+uint32_t col_status(const PacketFormat& pf, const uint8_t* col) {
+    if (pf.profile == LidarProfile::Legacy) return load<uint32_t>(col + pf.col_size - 4);
+    return load<uint16_t>(col + 10);
+}
+
+uint16_t col_frame_id(const PacketFormat& pf, const uint8_t* col) {
+    return pf.profile == LidarProfile::Legacy ? load<uint16_t>(col + 10) : 0;
+}
+
+uint32_t col_encoder(const PacketFormat& pf, const uint8_t* col) {
+    return pf.profile == LidarProfile::Legacy ? load<uint32_t>(col + 12) : 0;
+}
+
+namespace {
+
+// CRC-64/XZ: polynomial 0x42F0E1EBA9EA3693 reflected, init and xorout all ones.
+std::array<uint64_t, 256> make_crc_table() {
+    std::array<uint64_t, 256> t{};
+    const uint64_t poly = 0xC96C5795D7870F42ull;
+    for (uint64_t i = 0; i < 256; ++i) {
+        uint64_t c = i;
+        for (int k = 0; k < 8; ++k) c = (c & 1) ? (c >> 1) ^ poly : c >> 1;
+        t[i] = c;
+    }
+    return t;
+}
+
+}  // namespace
+
+uint64_t crc64(const uint8_t* data, size_t size) {
+    static const std::array<uint64_t, 256> table = make_crc_table();
+    uint64_t crc = ~0ull;
+    for (size_t i = 0; i < size; ++i) crc = table[(crc ^ data[i]) & 0xff] ^ (crc >> 8);
+    return ~crc;
+}
+
+bool packet_crc_ok(const PacketFormat& pf, const uint8_t* packet, size_t size) {
+    if (pf.profile == LidarProfile::Legacy || size < 8 || size != pf.lidar_packet_size)
+        return false;
+    return crc64(packet, size - 8) == load<uint64_t>(packet + size - 8);
+}
+
+}  // namespace persontrack::ouster

@@ -1,0 +1,88 @@
+// The SDK's make_xyz_lut (ouster_client lidar_scan.cpp) and cartesian, in plain loops.
+#include "persontrack/ouster/xyz_lut.h"
+
+#include <cmath>
+
+namespace persontrack::ouster {
+
+namespace {
+constexpr double kRangeUnit = 0.001;  // metres per range count (mm)
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
+
+XYZLut make_xyz_lut(const SensorInfo& info) {
+    XYZLut lut;
+    lut.w = info.columns_per_frame;
+    lut.h = info.pixels_per_column;
+    const int w = lut.w, h = lut.h;
+    if (w <= 0 || h <= 0 || int(info.beam_azimuth_angles.size()) < h ||
+        int(info.beam_altitude_angles.size()) < h)
+        return lut;
+    lut.direction.assign(size_t(w) * h * 3, 0.0);
+    lut.offset.assign(size_t(w) * h * 3, 0.0);
+
+    const Mat4& b = info.beam_to_lidar_transform;
+    const double bx = b[3], bz = b[11];
+    // The SDK uses the x/z norm of the beam offset only when there is a z component.
+    const double beam_dist_mm = bz != 0.0 ? std::sqrt(bx * bx + bz * bz) : bx;
+    const Mat4& t = info.lidar_to_sensor_transform;
+    const double azimuth_radians = 2.0 * kPi / w;
+
+    for (int u = 0; u < h; ++u) {
+        const double azimuth = -info.beam_azimuth_angles[u] * kPi / 180.0;
+        const double altitude = info.beam_altitude_angles[u] * kPi / 180.0;
+        const double cos_alt = std::cos(altitude), sin_alt = std::sin(altitude);
+        for (int v = 0; v < w; ++v) {
+            const double encoder = 2.0 * kPi - v * azimuth_radians;
+            const double d[3] = {std::cos(encoder + azimuth) * cos_alt,
+                                 std::sin(encoder + azimuth) * cos_alt, sin_alt};
+            const double o[3] = {std::cos(encoder) * bx - d[0] * beam_dist_mm,
+                                 std::sin(encoder) * bx - d[1] * beam_dist_mm,
+                                 -d[2] * beam_dist_mm + bz};
+            const size_t i = (size_t(u) * w + v) * 3;
+            for (int r = 0; r < 3; ++r) {
+                const double* row = &t[r * 4];
+                lut.direction[i + r] = (row[0] * d[0] + row[1] * d[1] + row[2] * d[2]) * kRangeUnit;
+                lut.offset[i + r] =
+                    (row[0] * o[0] + row[1] * o[1] + row[2] * o[2] + row[3]) * kRangeUnit;
+            }
+        }
+    }
+    return lut;
+}
+
+namespace {
+
+template <typename T>
+void cartesian_impl(const LidarScan& scan, const XYZLut& lut, std::vector<T>& xyz) {
+    const size_t n = size_t(lut.w) * lut.h;
+    xyz.resize(n * 3);
+    if (scan.range.size() != n || lut.direction.size() != n * 3) {
+        std::fill(xyz.begin(), xyz.end(), T(0));
+        return;
+    }
+    const uint32_t* range = scan.range.data();
+    const double* d = lut.direction.data();
+    const double* o = lut.offset.data();
+    T* out = xyz.data();
+    // Branch-free so the compiler vectorizes; a zero range masks the offset to the origin.
+    for (size_t i = 0; i < n; ++i) {
+        const double r = double(range[i]);
+        const double m = range[i] != 0 ? 1.0 : 0.0;
+        out[3 * i + 0] = T((r * d[3 * i + 0] + o[3 * i + 0]) * m);
+        out[3 * i + 1] = T((r * d[3 * i + 1] + o[3 * i + 1]) * m);
+        out[3 * i + 2] = T((r * d[3 * i + 2] + o[3 * i + 2]) * m);
+    }
+}
+
+}  // namespace
+
+void cartesian(const LidarScan& scan, const XYZLut& lut, std::vector<double>& xyz) {
+    cartesian_impl(scan, lut, xyz);
+}
+
+void cartesian(const LidarScan& scan, const XYZLut& lut, std::vector<float>& xyz) {
+    cartesian_impl(scan, lut, xyz);
+}
+
+}  // namespace persontrack::ouster
