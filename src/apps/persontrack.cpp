@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
     persontrack::cli::add_info(app, exit_code);
     persontrack::cli::add_digest(app, exit_code);
     persontrack::cli::add_dump(app, exit_code);
+    persontrack::cli::add_eval(app, exit_code);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

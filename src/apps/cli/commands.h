@@ -9,5 +9,6 @@ namespace persontrack::cli {
 void add_info(CLI::App& app, int& exit_code);
 void add_digest(CLI::App& app, int& exit_code);
 void add_dump(CLI::App& app, int& exit_code);
+void add_eval(CLI::App& app, int& exit_code);
 
 }  // namespace persontrack::cli
