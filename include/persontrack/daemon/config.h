@@ -1,0 +1,92 @@
+// persontrackd's configuration (DESIGN.md "Config"): plain structs with the defaults of
+// config/persontrack.yaml, loaded and validated with yaml-cpp marks.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "persontrack/perception/params.h"
+
+namespace persontrack::daemon {
+
+// what() is one line: "FILE:LINE:COL: key.path: what is wrong" (exit kExitConfig).
+struct ConfigError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+struct SensorConfig {
+    std::string host;  // sensor hostname/IP; when set, metadata is fetched over HTTP
+    std::string metadata = "/etc/persontrack/sensor.json";
+    int lidar_port = 7502;
+    int imu_port = 7503;
+    std::string bind = "0.0.0.0";  // "::" for IPv6 (dual stack)
+    std::string multicast_group;   // join this group on both ports when set
+    std::string source_filter;     // accept packets only from this address when set
+    int receive_buffer_bytes = 8388608;
+    double no_data_timeout_s = 2.0;  // ERROR line when no lidar packet for this long
+    double http_timeout_s = 5.0;     // metadata fetch
+    int scan_queue = 2;              // complete scans waiting for the pipeline (newest wins)
+};
+
+struct TcpConfig {
+    std::string listen = "127.0.0.1:7600";  // "" disables; "[::1]:7600" for IPv6
+    int max_clients = 16;
+    int queue_lines = 256;          // per-client queue; beyond it lines are dropped for that client
+    int disconnect_dropped = 1000;  // a client that lost this many lines in a row is closed
+};
+
+struct UdpConfig {
+    std::vector<std::string> destinations;  // "host:port", unicast or multicast
+    int max_datagram_bytes = 1472;          // one Ethernet frame of UDP payload
+    int multicast_ttl = 1;
+};
+
+struct FileConfig {
+    std::string path;        // "" disables
+    uint64_t max_bytes = 0;  // rotate past this size; 0 never rotates
+    int keep = 3;            // rotated files kept: path.1 .. path.N
+};
+
+struct OutputConfig {
+    TcpConfig tcp;
+    UdpConfig udp;
+    FileConfig file;
+    double status_interval_s = 1.0;
+};
+
+struct LogConfig {
+    std::string level = "info";  // trace, debug, info, warn, error, critical, off
+};
+
+struct DaemonConfig {
+    SensorConfig sensor;
+    perception::PipelineParams pipeline;
+    bool frame_period_set =
+        false;  // pipeline.frame_period_s given; else taken from the sensor mode
+    OutputConfig output;
+    LogConfig log;
+    std::string source = "<defaults>";  // file the config came from, for messages
+    std::string metadata_where;         // "FILE:LINE:COL" of sensor.metadata, for messages
+};
+
+// One "--set key.path=value" override; value is parsed as YAML ("7601", "[a, b]", "true").
+struct Override {
+    std::string key;
+    std::string value;
+};
+Override parse_override(const std::string& text);  // throws ConfigError without '='
+
+// Loads and validates; an empty path means defaults plus the overrides. Throws ConfigError.
+DaemonConfig load_config(const std::string& path, const std::vector<Override>& overrides = {});
+DaemonConfig parse_config(const std::string& yaml_text, const std::string& source_name,
+                          const std::vector<Override>& overrides = {});
+
+// Checks what needs the file system (metadata file present when no sensor host). Throws.
+void check_environment(const DaemonConfig& config);
+
+// "host:port" / "[v6]:port" split; false when malformed.
+bool split_host_port(const std::string& text, std::string& host, int& port);
+
+}  // namespace persontrack::daemon

@@ -1,0 +1,228 @@
+// Config loading: walk the YAML tree, look every key path up in the key table, report the first
+// problem as "FILE:LINE:COL: key.path: what is wrong".
+#include "persontrack/daemon/config.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "config_keys.h"
+
+namespace persontrack::daemon {
+namespace detail {
+
+std::string Place::where() const {
+    if (mark.line < 0 || source.rfind("--set ", 0) == 0) return source;  // overrides: no file
+    return source + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+void Place::fail(const std::string& what) const {
+    throw ConfigError(where() + ": " + key + ": " + what);
+}
+
+namespace {
+
+std::string shown(const YAML::Node& n) {
+    if (n.IsScalar()) return "'" + n.Scalar() + "'";
+    if (n.IsSequence()) return "a list";
+    if (n.IsMap()) return "a mapping";
+    return "nothing";
+}
+
+}  // namespace
+
+std::string read_string(const YAML::Node& n, const Place& p) {
+    if (n.IsNull()) return "";
+    if (!n.IsScalar()) p.fail("expected a string, got " + shown(n));
+    return n.Scalar();
+}
+
+bool read_bool(const YAML::Node& n, const Place& p) {
+    bool v = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v))
+        p.fail("expected true or false, got " + shown(n));
+    return v;
+}
+
+long long read_int(const YAML::Node& n, const Place& p, long long lo, long long hi) {
+    long long v = 0;
+    if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v))
+        p.fail("expected an integer, got " + shown(n));
+    if (v < lo || v > hi)
+        p.fail("must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " +
+               n.Scalar());
+    return v;
+}
+
+double read_double(const YAML::Node& n, const Place& p, double lo, double hi, bool lo_open) {
+    double v = 0;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v))
+        p.fail("expected a number, got " + shown(n));
+    std::ostringstream range;
+    range << (lo_open ? "greater than " : "at least ") << lo << " and at most " << hi;
+    if ((lo_open ? v <= lo : v < lo) || v > hi)
+        p.fail("must be " + range.str() + ", got " + n.Scalar());
+    return v;
+}
+
+std::vector<std::string> read_string_list(const YAML::Node& n, const Place& p) {
+    std::vector<std::string> out;
+    if (n.IsNull()) return out;
+    if (!n.IsSequence()) p.fail("expected a list, got " + shown(n));
+    for (const auto& item : n) {
+        Place ip = p;
+        ip.mark = item.Mark();
+        if (!item.IsScalar()) ip.fail("expected a list of strings, got " + shown(item));
+        out.push_back(item.Scalar());
+    }
+    return out;
+}
+
+}  // namespace detail
+
+namespace {
+
+using detail::Key;
+using detail::Place;
+
+struct Schema {
+    std::map<std::string, detail::Setter> leaves;
+    std::map<std::string, bool> sections;  // every proper prefix of a leaf
+
+    Schema() {
+        for (auto keys : {detail::daemon_keys(), detail::pipeline_keys()})
+            for (auto& k : keys) {
+                for (size_t dot = k.path.find('.'); dot != std::string::npos;
+                     dot = k.path.find('.', dot + 1))
+                    sections[k.path.substr(0, dot)] = true;
+                leaves[k.path] = std::move(k.set);
+            }
+    }
+};
+
+const Schema& schema() {
+    static const Schema s;
+    return s;
+}
+
+void apply(DaemonConfig& c, const std::string& path, const YAML::Node& value,
+           const std::string& source, const YAML::Mark& key_mark) {
+    const Schema& s = schema();
+    Place place{source, path, value.Mark().line >= 0 ? value.Mark() : key_mark};
+    if (auto it = s.leaves.find(path); it != s.leaves.end()) {
+        it->second(c, value, place);
+        return;
+    }
+    if (!s.sections.count(path)) {
+        place.mark = key_mark;
+        place.fail("unknown key");
+    }
+    if (value.IsNull()) return;  // "output:" with nothing under it keeps the defaults
+    if (!value.IsMap())
+        place.fail("expected a mapping of keys, got " +
+                   (value.IsScalar() ? "'" + value.Scalar() + "'" : std::string("a list")));
+    for (const auto& kv : value) {
+        Place kp{source, path, kv.first.Mark()};
+        if (!kv.first.IsScalar()) kp.fail("keys must be plain names");
+        apply(c, path + "." + kv.first.Scalar(), kv.second, source, kv.first.Mark());
+    }
+}
+
+YAML::Node load_yaml(const std::string& text, const std::string& source, const std::string& key) {
+    try {
+        return YAML::Load(text);
+    } catch (const YAML::ParserException& e) {
+        Place p{source, key, e.mark};
+        p.fail("invalid YAML: " + e.msg);
+    }
+}
+
+// The preset picks the base values, so it is found (file, then --set) before any other key.
+std::string find_preset(const YAML::Node& root, const std::vector<Override>& overrides) {
+    std::string name = "default";
+    if (root.IsMap()) {
+        const YAML::Node pipeline = root["pipeline"];
+        if (pipeline.IsDefined() && pipeline.IsMap()) {
+            const YAML::Node preset = pipeline["preset"];
+            if (preset.IsDefined() && preset.IsScalar()) name = preset.Scalar();
+        }
+    }
+    for (const auto& o : overrides)
+        if (o.key == "pipeline.preset") name = o.value;
+    return name == "paper" ? "paper" : "default";  // bad names are reported by the key itself
+}
+
+}  // namespace
+
+Override parse_override(const std::string& text) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0)
+        throw ConfigError("--set " + text + ": expected key.path=value");
+    return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+DaemonConfig parse_config(const std::string& yaml_text, const std::string& source_name,
+                          const std::vector<Override>& overrides) {
+    DaemonConfig c;
+    c.source = source_name;
+    const YAML::Node root = load_yaml(yaml_text, source_name, "(file)");
+    c.pipeline = perception::preset_params(find_preset(root, overrides));
+    if (!root.IsNull()) {
+        if (!root.IsMap())
+            Place{source_name, "(top level)", root.Mark()}.fail("expected a mapping of sections");
+        for (const auto& kv : root) {
+            Place kp{source_name, "(top level)", kv.first.Mark()};
+            if (!kv.first.IsScalar()) kp.fail("keys must be plain names");
+            apply(c, kv.first.Scalar(), kv.second, source_name, kv.first.Mark());
+        }
+    }
+    for (const auto& o : overrides) {
+        const std::string src = "--set " + o.key + "=" + o.value;
+        YAML::Node value = load_yaml(o.value, src, o.key);
+        apply(c, o.key, value, src, YAML::Mark::null_mark());
+    }
+    if (c.metadata_where.empty()) c.metadata_where = c.source;
+    return c;
+}
+
+DaemonConfig load_config(const std::string& path, const std::vector<Override>& overrides) {
+    if (path.empty()) return parse_config("", "<defaults>", overrides);
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ConfigError(path + ": cannot read config file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return parse_config(text.str(), path, overrides);
+}
+
+void check_environment(const DaemonConfig& c) {
+    if (!c.sensor.host.empty()) return;  // fetched from the sensor at start
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(c.sensor.metadata, ec))
+        throw ConfigError(c.metadata_where + ": sensor.metadata: file '" + c.sensor.metadata +
+                          "' not found (set sensor.host to fetch it from the sensor)");
+}
+
+bool split_host_port(const std::string& text, std::string& host, int& port) {
+    std::string port_text;
+    if (!text.empty() && text[0] == '[') {
+        const auto close = text.find(']');
+        if (close == std::string::npos || close + 1 >= text.size() || text[close + 1] != ':')
+            return false;
+        host = text.substr(1, close - 1);
+        port_text = text.substr(close + 2);
+    } else {
+        const auto colon = text.rfind(':');
+        if (colon == std::string::npos || text.find(':') != colon) return false;
+        host = text.substr(0, colon);
+        port_text = text.substr(colon + 1);
+    }
+    if (host.empty() || port_text.empty() || port_text.size() > 5) return false;
+    for (char ch : port_text)
+        if (ch < '0' || ch > '9') return false;
+    port = std::stoi(port_text);
+    return port <= 65535;
+}
+
+}  // namespace persontrack::daemon
