@@ -21,6 +21,11 @@ struct ScanPoints {
     std::vector<float> range_m;
     std::vector<uint16_t> signal;       // "intensity" in the thesis
     std::vector<uint8_t> reflectivity;
+    // Unit beam direction per pixel (also where there is no return): the perception layer finds
+    // neighbours and background intervals along these rays. range_m is |(x, y, z)|.
+    std::vector<float> dir_x, dir_y, dir_z;
+
+    void resize(int width, int height);  // sizes every array, zeroes the point data
 };
 
 // Converts a decoded scan with the sensor's lookup table (and pixel shifts for destaggering).

@@ -1,0 +1,30 @@
+// Classification by three weighted weak voters (thesis 4.4): shape, normals, shadow.
+#pragma once
+
+#include <vector>
+
+#include "persontrack/perception/params.h"
+#include "persontrack/perception/segmentation.h"
+#include "persontrack/perception/supervoxel.h"
+
+namespace persontrack::perception {
+
+// Shape (4.4.2), always votes: +1 if height, width and length fit a person, else -1.
+int shape_vote(const Object& obj, const ClassifierParams& p);
+
+// Normals (4.4.3): -1 if the mean |n_x| or |n_y| share of the object's voxel normals exceeds
+// p.normals_share (a wall), else 0. `share` receives the larger of the two shares.
+int normals_vote(const Object& obj, const VoxelSet& set, const ClassifierParams& p, float* share);
+
+// Shadow (4.4.4): -1 if `obj` lies in the occlusion line of `occluder` (behind it and mostly
+// inside its angular span), else 0.
+bool in_shadow_of(const Object& obj, const Object& occluder, const ClassifierParams& p);
+
+// Runs the voters on every object, records the votes, and sets Object::person iff the weighted
+// person votes outnumber the background votes. Occluders for the shadow voter are the objects
+// that the other voters leave as persons when `occluders_must_be_persons` (full-scan case),
+// otherwise every moving object.
+void classify(std::vector<Object>& objects, const VoxelSet& set, const ClassifierParams& p,
+              bool occluders_must_be_persons);
+
+}  // namespace persontrack::perception

@@ -1,0 +1,33 @@
+// Angular layout of the destaggered image: which rows and columns can hold a point near a given one.
+#pragma once
+
+#include <vector>
+
+#include "persontrack/perception/scan_points.h"
+
+namespace persontrack::perception {
+
+struct ScanGeometry {
+    int w = 0, h = 0;
+    std::vector<float> altitude;  // rad per row (beam elevation, from the directions)
+    float col_step = 0;           // rad between neighbouring columns
+    float az0 = 0;                // rad, azimuth of column 0
+    float az_sign = -1;           // azimuth change per column (+1 or -1) * col_step
+    float max_row_step = 0;       // rad, widest gap between neighbouring beams
+
+    bool valid() const { return w > 0 && h > 0; }
+    // Column nearest to an azimuth (rad), in [0, w).
+    int col_of(float azimuth) const;
+    // Rows whose beam altitude lies within [el - half, el + half]; r0 > r1 when none.
+    void rows_within(float el, float half, int& r0, int& r1) const;
+    // Half-width in columns of a cone of angular radius `half` rad (covers all columns if wide).
+    int col_half_window(float half) const;
+};
+
+// Reads the geometry from the per-pixel directions (the same for every scan of a sensor).
+ScanGeometry make_scan_geometry(const ScanPoints& scan);
+
+// Angular radius (rad) of a sphere of `radius` seen from distance `dist`, plus a safety margin.
+float cone_half_angle(float radius, float dist);
+
+}  // namespace persontrack::perception

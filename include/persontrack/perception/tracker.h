@@ -1,0 +1,84 @@
+// Temporal integration (thesis 4.5): track handler with GNN update, recover by distance (Alg. 3)
+// and predicted regions of interest, plus the future-work options named in TrackerParams.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "persontrack/perception/frame_result.h"
+#include "persontrack/perception/params.h"
+#include "persontrack/perception/segmentation.h"
+#include "persontrack/perception/supervoxel.h"
+
+namespace persontrack::perception {
+
+struct TrackRecord {  // one kept past state
+    Eigen::Vector3f centre{0, 0, 0};
+    Eigen::Vector3f dims{0, 0, 0};  // width, length, height
+    Eigen::Vector2f shift{0, 0};    // m per scan
+    int scan = 0;                   // tracker scan counter when recorded
+};
+
+struct Track {
+    uint32_t id = 0;
+    bool confirmed = false;
+    bool coasting = false;   // missed, but hidden behind something closer
+    int hits = 0;            // person classifications assigned (within the confirm window)
+    int scans = 0;           // scans since creation, counting the first
+    int missed = 0;          // tracking attempts without a person match
+    int coasted = 0;         // scans not counted as missed because the track was hidden
+    Eigen::Vector3f centre{0, 0, 0};  // last person-matched centroid
+    Eigen::Vector2f shift{0, 0};      // last shift per scan
+    Eigen::Vector3f dims{0, 0, 0};
+    int points = 0;
+    std::deque<TrackRecord> history;
+    Eigen::Vector4f kf_x{0, 0, 0, 0};  // Kalman state x, y, vx, vy (m, m/s)
+    Eigen::Matrix4f kf_p = Eigen::Matrix4f::Identity();
+    Eigen::Vector3f predicted{0, 0, 0};  // where it is expected in the current scan
+};
+
+struct RoiSphere {
+    Eigen::Vector3f centre{0, 0, 0};
+    float radius = 0;
+};
+
+class Tracker {
+public:
+    // `occluded(p)`: whether point p is hidden from the sensor by something closer this scan.
+    using OcclusionQuery = std::function<bool(const Eigen::Vector3f&)>;
+
+    Tracker(const TrackerParams& params, float frame_period_s);
+    void set_params(const TrackerParams& params, float frame_period_s);
+    void reset();  // forgets tracks; ids keep counting so none is ever reused
+
+    // One scan: `objects` are all segmented objects (Object::person set by the classifier).
+    // object_track (if given) receives, per object, the id of the track it was assigned to or 0.
+    void update(const std::vector<Object>& objects, const OcclusionQuery& occluded,
+                std::vector<uint32_t>* object_track = nullptr);
+
+    // Spheres around each track's predicted centre for the next scan (4.5.3).
+    std::vector<RoiSphere> predicted_rois() const;
+    void outputs(std::vector<TrackOutput>& reported, std::vector<TrackOutput>* tentative) const;
+    const std::vector<Track>& tracks() const { return tracks_; }
+    float gate_for(const Track& t) const;  // m, this scan's update gate for the track
+
+private:
+    Eigen::Vector2f velocity_per_scan(const Track& t) const;
+    void predict(Track& t);
+    void person_update(Track& t, const Object& o);
+    void recover_update(Track& t, const Object& o);
+    bool loosely_person(const Object& o) const;
+    TrackOutput to_output(const Track& t) const;
+
+    TrackerParams p_;
+    float period_ = 0.1f;
+    std::vector<Track> tracks_;
+    uint32_t next_id_ = 1;
+    int scan_ = 0;
+};
+
+}  // namespace persontrack::perception

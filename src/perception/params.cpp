@@ -1,0 +1,28 @@
+// The two presets: the method as written, and the best-measured configuration.
+#include "persontrack/perception/params.h"
+
+#include <stdexcept>
+
+namespace persontrack::perception {
+
+PipelineParams preset_params(const std::string& name) {
+    PipelineParams p;  // the struct defaults are the "default" preset
+    p.preset = name;
+    if (name == "default") return p;
+    if (name != "paper") throw std::invalid_argument("unknown pipeline preset '" + name +
+                                                     "' (expected default or paper)");
+    // As written in the thesis: sensor-axis normal shares, ROIs take every point, no retirement,
+    // last-shift prediction, greedy GNN, fixed gate, recovery leaves the centre alone.
+    p.background.retire_see_through = false;
+    p.classifier.normals_rotation_invariant = false;
+    p.classifier.min_height = 0.5f;
+    p.roi_skip_background_surface = false;
+    p.tracker.prediction = "shift";
+    p.tracker.assignment = "gnn";
+    p.tracker.gate_grows_with_missed = false;
+    p.tracker.recover_updates_centre = false;
+    p.tracker.coast_occluded = false;
+    return p;
+}
+
+}  // namespace persontrack::perception

@@ -1,0 +1,72 @@
+// Beam layout from the directions: per-row altitude, column azimuth step and orientation.
+#include "persontrack/perception/scan_geometry.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace persontrack::perception {
+
+namespace {
+constexpr float kPi = 3.14159265358979f;
+constexpr float kAngleMargin = 0.002f;  // rad: residual beam azimuth error after destaggering
+constexpr float kOffsetMargin = 0.03f;  // m: beam origin offset (points are not on the pixel ray)
+}  // namespace
+
+float cone_half_angle(float radius, float dist) {
+    const float rr = radius + kOffsetMargin;
+    if (dist <= rr) return kPi;
+    return std::asin(rr / dist) + kAngleMargin;
+}
+
+int ScanGeometry::col_of(float azimuth) const {
+    float d = (azimuth - az0) * az_sign / col_step;
+    int c = int(std::lround(d)) % w;
+    return c < 0 ? c + w : c;
+}
+
+void ScanGeometry::rows_within(float el, float half, int& r0, int& r1) const {
+    r0 = h;
+    r1 = -1;
+    for (int r = 0; r < h; ++r) {
+        if (std::fabs(altitude[r] - el) <= half) {
+            r0 = std::min(r0, r);
+            r1 = std::max(r1, r);
+        }
+    }
+}
+
+int ScanGeometry::col_half_window(float half) const {
+    if (half >= kPi / 2) return w / 2;
+    return std::min(w / 2, int(std::ceil(half / col_step)) + 1);
+}
+
+ScanGeometry make_scan_geometry(const ScanPoints& scan) {
+    ScanGeometry g;
+    g.w = scan.w;
+    g.h = scan.h;
+    if (scan.w <= 0 || scan.h <= 0 || scan.dir_z.size() != size_t(scan.w) * scan.h) return g;
+    const int w = scan.w;
+    g.altitude.resize(scan.h);
+    for (int r = 0; r < scan.h; ++r) {
+        // The median over columns is robust to a few odd pixels.
+        std::vector<float> a(w);
+        for (int c = 0; c < w; ++c)
+            a[c] = std::asin(std::clamp(scan.dir_z[size_t(r) * w + c], -1.f, 1.f));
+        std::nth_element(a.begin(), a.begin() + w / 2, a.end());
+        g.altitude[r] = a[w / 2];
+    }
+    for (int r = 1; r < scan.h; ++r)
+        g.max_row_step = std::max(g.max_row_step, std::fabs(g.altitude[r] - g.altitude[r - 1]));
+    if (scan.h == 1) g.max_row_step = 0.03f;
+    g.col_step = 2 * kPi / w;
+    const size_t mid = size_t(scan.h / 2) * w;
+    g.az0 = std::atan2(scan.dir_y[mid], scan.dir_x[mid]);
+    const float az1 = std::atan2(scan.dir_y[mid + 1], scan.dir_x[mid + 1]);
+    float d = az1 - g.az0;
+    if (d > kPi) d -= 2 * kPi;
+    if (d < -kPi) d += 2 * kPi;
+    g.az_sign = d >= 0 ? 1.f : -1.f;
+    return g;
+}
+
+}  // namespace persontrack::perception

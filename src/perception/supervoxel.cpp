@@ -1,0 +1,182 @@
+// Algorithm 1 on the organised image: the search window is bounded by range and beam spacing.
+#include "persontrack/perception/supervoxel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Eigenvalues>
+
+namespace persontrack::perception {
+
+namespace {
+
+// Visits every pixel of the window around `seed` that may lie within `radius` of it.
+template <typename F>
+void for_window(const ScanPoints& scan, const ScanGeometry& geom, int seed, float radius, F&& f) {
+    const int w = scan.w;
+    const int row = seed / w, col = seed % w;
+    const float half = cone_half_angle(radius, scan.range_m[seed]);
+    int r0, r1;
+    geom.rows_within(geom.altitude[row], half + geom.max_row_step * 0.05f, r0, r1);
+    r0 = std::min(r0, row);
+    r1 = std::max(r1, row);
+    const int hc = geom.col_half_window(half);
+    for (int r = r0; r <= r1; ++r) {
+        const int base = r * w;
+        if (2 * hc + 1 >= w) {
+            for (int c = 0; c < w; ++c) f(base + c);
+            continue;
+        }
+        for (int dc = -hc; dc <= hc; ++dc) {
+            int c = col + dc;
+            c += c < 0 ? w : (c >= w ? -w : 0);
+            f(base + c);
+        }
+    }
+}
+
+}  // namespace
+
+void window_neighbours(const ScanPoints& scan, const ScanGeometry& geom, int seed, float radius,
+                       std::vector<int>& out) {
+    out.clear();
+    const float sx = scan.x[seed], sy = scan.y[seed], sz = scan.z[seed];
+    const float r2 = radius * radius;
+    for_window(scan, geom, seed, radius, [&](int p) {
+        if (scan.range_m[p] <= 0.f) return;
+        const float dx = scan.x[p] - sx, dy = scan.y[p] - sy, dz = scan.z[p] - sz;
+        if (dx * dx + dy * dy + dz * dz <= r2) out.push_back(p);
+    });
+}
+
+void compute_voxel_stats(const ScanPoints& scan, const int* pixels, int n, SuperVoxel& v) {
+    v.count = n;
+    const float inf = std::numeric_limits<float>::infinity();
+    v.min = Eigen::Vector3f(inf, inf, inf);
+    v.max = -v.min;
+    double sx = 0, sy = 0, sz = 0, ss = 0, sss = 0, sr = 0, srr = 0;
+    for (int i = 0; i < n; ++i) {
+        const int p = pixels[i];
+        const Eigen::Vector3f q(scan.x[p], scan.y[p], scan.z[p]);
+        v.min = v.min.cwiseMin(q);
+        v.max = v.max.cwiseMax(q);
+        sx += q.x();
+        sy += q.y();
+        sz += q.z();
+        const double s = scan.signal[p], r = scan.reflectivity[p];
+        ss += s;
+        sss += s * s;
+        sr += r;
+        srr += r * r;
+    }
+    const double inv = 1.0 / std::max(n, 1);
+    v.mean = Eigen::Vector3f(float(sx * inv), float(sy * inv), float(sz * inv));
+    v.mean_signal = float(ss * inv);
+    v.var_signal = float(std::max(0.0, sss * inv - ss * inv * ss * inv));
+    v.mean_refl = float(sr * inv);
+    v.var_refl = float(std::max(0.0, srr * inv - sr * inv * sr * inv));
+    v.normal.setZero();
+    if (n < 3) return;
+    // Covariance about the mean (centred sums keep float precision at long range).
+    Eigen::Matrix3f cov = Eigen::Matrix3f::Zero();
+    for (int i = 0; i < n; ++i) {
+        const int p = pixels[i];
+        const Eigen::Vector3f d = Eigen::Vector3f(scan.x[p], scan.y[p], scan.z[p]) - v.mean;
+        cov.noalias() += d * d.transpose();
+    }
+    cov *= float(inv);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> es;
+    es.computeDirect(cov);
+    // Two distinct directions are needed for a plane; a line of points has no normal.
+    const Eigen::Vector3f ev = es.eigenvalues();
+    if (ev(1) <= 1e-7f) return;
+    v.normal = es.eigenvectors().col(0).normalized();
+}
+
+void voxelize(const ScanPoints& scan, const ScanGeometry& geom, const VoxelParams& params,
+              const std::vector<int>* candidates, VoxelScratch& scratch, VoxelSet& out) {
+    out.clear();
+    const size_t n = size_t(scan.w) * scan.h;
+    auto& owner = scratch.owner;
+    auto& pending = scratch.pending;
+    pending.clear();
+    if (candidates) {
+        if (owner.size() != n) owner.assign(n, -2);
+        for (int p : *candidates)
+            if (scan.range_m[p] >= params.min_range) {
+                owner[p] = -1;
+                pending.push_back(p);
+            }
+    } else {
+        owner.assign(n, -2);
+        for (size_t p = 0; p < n; ++p)
+            if (scan.range_m[p] >= params.min_range) {
+                owner[p] = -1;
+                pending.push_back(int(p));
+            }
+    }
+    const float r = params.radius, r2 = r * r;
+    for (int seed : pending) {
+        if (owner[seed] != -1) continue;  // already in a voxel
+        const int id = int(out.voxels.size());
+        SuperVoxel v;
+        v.seed = seed;
+        v.centre = Eigen::Vector3f(scan.x[seed], scan.y[seed], scan.z[seed]);
+        v.range = scan.range_m[seed];
+        v.first = int(out.members.size());
+        const float sx = v.centre.x(), sy = v.centre.y(), sz = v.centre.z();
+        for_window(scan, geom, seed, r, [&](int p) {
+            if (owner[p] != -1) return;
+            const float dx = scan.x[p] - sx, dy = scan.y[p] - sy, dz = scan.z[p] - sz;
+            if (dx * dx + dy * dy + dz * dz > r2) return;
+            owner[p] = id;
+            out.members.push_back(p);
+        });
+        compute_voxel_stats(scan, out.members.data() + v.first, int(out.members.size()) - v.first,
+                            v);
+        out.voxels.push_back(v);
+    }
+    // Leave the scratch image all "not a candidate" for the next sparse call.
+    for (int p : pending) owner[p] = -2;
+}
+
+float estimate_floor_z(const VoxelSet& set, const VoxelParams& params) {
+    // Histogram of flat voxels below the sensor in 5 cm bins; the floor is the fullest bin.
+    constexpr float kBin = 0.05f, kLow = -6.f;
+    std::vector<int> hist(int(-kLow / kBin) + 1, 0);
+    for (const auto& v : set.voxels) {
+        if (v.count < 3 || std::fabs(v.normal.z()) < params.ground_normal_z) continue;
+        if (v.mean.z() > -0.3f || v.mean.z() < kLow) continue;
+        hist[int((v.mean.z() - kLow) / kBin)] += v.count;
+    }
+    const auto it = std::max_element(hist.begin(), hist.end());
+    if (*it < 20) return std::numeric_limits<float>::quiet_NaN();
+    const int bin = int(it - hist.begin());
+    // Mean of the flat voxels around the peak bin refines the estimate below the bin size.
+    double s = 0, c = 0;
+    for (const auto& v : set.voxels) {
+        if (v.count < 3 || std::fabs(v.normal.z()) < params.ground_normal_z) continue;
+        const int b = int((v.mean.z() - kLow) / kBin);
+        if (v.mean.z() >= kLow && std::abs(b - bin) <= 1) {
+            s += double(v.mean.z()) * v.count;
+            c += v.count;
+        }
+    }
+    return float(s / c);
+}
+
+void mark_ground(VoxelSet& set, float floor_z, const VoxelParams& params) {
+    const bool have_floor = !std::isnan(floor_z);
+    for (auto& v : set.voxels) {
+        const bool flat = v.count >= 3 && std::fabs(v.normal.z()) >= params.ground_normal_z;
+        if (!have_floor) {
+            v.ground = false;
+            continue;
+        }
+        const float h = v.mean.z() - floor_z;
+        v.ground = (flat && h < params.ground_max_height) || h < params.floor_band;
+    }
+}
+
+}  // namespace persontrack::perception

@@ -1,0 +1,301 @@
+// Track creation/confirmation, GNN or Hungarian update, recover by distance, deletion, ROIs.
+#include "persontrack/perception/tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "persontrack/perception/assignment.h"
+
+namespace persontrack::perception {
+
+namespace {
+constexpr float kReferencePeriod = 0.1f;  // the thesis's gates are given at 10 Hz
+float bev(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+    return (a.head<2>() - b.head<2>()).norm();
+}
+}  // namespace
+
+Tracker::Tracker(const TrackerParams& params, float frame_period_s) {
+    set_params(params, frame_period_s);
+}
+
+void Tracker::set_params(const TrackerParams& params, float frame_period_s) {
+    p_ = params;
+    period_ = frame_period_s > 0 ? frame_period_s : kReferencePeriod;
+}
+
+void Tracker::reset() {
+    tracks_.clear();
+    scan_ = 0;
+}
+
+float Tracker::gate_for(const Track& t) const {
+    float g = p_.gate_m * period_ / kReferencePeriod;
+    if (p_.gate_grows_with_missed) g *= float(std::min(t.missed + 1, 3));
+    return g;
+}
+
+Eigen::Vector2f Tracker::velocity_per_scan(const Track& t) const {
+    if (p_.prediction == "kalman") return t.kf_x.tail<2>() * period_;
+    if (p_.prediction == "history" && t.history.size() >= 3) {
+        // Least-squares line through the kept centres against their scan numbers.
+        double st = 0, stt = 0, n = 0;
+        Eigen::Vector2d sp(0, 0), stp(0, 0);
+        for (const auto& r : t.history) {
+            const double s = r.scan;
+            st += s;
+            stt += s * s;
+            sp += r.centre.head<2>().cast<double>();
+            stp += s * r.centre.head<2>().cast<double>();
+            n += 1;
+        }
+        const double den = n * stt - st * st;
+        if (den > 1e-9) return ((n * stp - st * sp) / den).cast<float>();
+    }
+    return t.shift;
+}
+
+void Tracker::predict(Track& t) {
+    if (p_.prediction == "kalman") {
+        // Constant-velocity model: x += v dt, with white-acceleration process noise.
+        const float dt = period_;
+        Eigen::Matrix4f f = Eigen::Matrix4f::Identity();
+        f(0, 2) = f(1, 3) = dt;
+        const float q = p_.kalman_accel * p_.kalman_accel;
+        Eigen::Matrix4f qm = Eigen::Matrix4f::Zero();
+        const float dt2 = dt * dt, dt3 = dt2 * dt / 2, dt4 = dt2 * dt2 / 4;
+        qm(0, 0) = qm(1, 1) = dt4 * q;
+        qm(0, 2) = qm(2, 0) = qm(1, 3) = qm(3, 1) = dt3 * q;
+        qm(2, 2) = qm(3, 3) = dt2 * q;
+        t.kf_x = f * t.kf_x;
+        t.kf_p = f * t.kf_p * f.transpose() + qm;
+        t.predicted = Eigen::Vector3f(t.kf_x(0), t.kf_x(1), t.centre.z());
+        return;
+    }
+    // The shift since the last person match, once per scan missed since then (4.5.1).
+    const Eigen::Vector2f v = velocity_per_scan(t);
+    t.predicted = t.centre;
+    t.predicted.head<2>() += v * float(t.missed + 1);
+}
+
+void Tracker::person_update(Track& t, const Object& o) {
+    const int steps = t.missed + 1;
+    t.shift = (o.centroid.head<2>() - t.centre.head<2>()) / float(steps);
+    t.centre = o.centroid;
+    t.dims = Eigen::Vector3f(o.width, o.length, o.height);
+    t.points = o.points;
+    t.missed = 0;
+    t.coasted = 0;
+    t.coasting = false;
+    ++t.hits;
+    if (p_.prediction == "kalman") {
+        const float r = p_.kalman_meas * p_.kalman_meas;
+        Eigen::Matrix<float, 2, 4> h = Eigen::Matrix<float, 2, 4>::Zero();
+        h(0, 0) = h(1, 1) = 1;
+        const Eigen::Matrix2f s = h * t.kf_p * h.transpose() + Eigen::Matrix2f::Identity() * r;
+        const Eigen::Matrix<float, 4, 2> k = t.kf_p * h.transpose() * s.inverse();
+        t.kf_x += k * (o.centroid.head<2>() - t.kf_x.head<2>());
+        t.kf_p = (Eigen::Matrix4f::Identity() - k * h) * t.kf_p;
+    }
+    TrackRecord rec;
+    rec.centre = t.centre;
+    rec.dims = t.dims;
+    rec.shift = t.shift;
+    rec.scan = scan_;
+    t.history.push_back(rec);
+    while (int(t.history.size()) > std::max(p_.history, 1)) t.history.pop_front();
+}
+
+void Tracker::recover_update(Track& t, const Object& o) {
+    // As written, recovery neither resets the attempts nor moves the centre (4.5.1).
+    t.coasting = false;
+    if (!p_.recover_updates_centre) return;
+    const float a = 0.5f;  // recovered objects are less trusted than person matches
+    const Eigen::Vector3f c = t.centre + a * (o.centroid - t.centre);
+    const int steps = t.missed + 1;
+    t.shift = (c.head<2>() - t.centre.head<2>()) / float(steps) * 0.5f + t.shift * 0.5f;
+    t.centre = c;
+    t.missed = 0;
+    if (p_.prediction == "kalman") {
+        const float r = 4 * p_.kalman_meas * p_.kalman_meas;
+        Eigen::Matrix<float, 2, 4> h = Eigen::Matrix<float, 2, 4>::Zero();
+        h(0, 0) = h(1, 1) = 1;
+        const Eigen::Matrix2f s = h * t.kf_p * h.transpose() + Eigen::Matrix2f::Identity() * r;
+        const Eigen::Matrix<float, 4, 2> k = t.kf_p * h.transpose() * s.inverse();
+        t.kf_x += k * (o.centroid.head<2>() - t.kf_x.head<2>());
+        t.kf_p = (Eigen::Matrix4f::Identity() - k * h) * t.kf_p;
+    }
+}
+
+bool Tracker::loosely_person(const Object& o) const {
+    // Alg. 3 line 6: not wall-like by normals, and within looser size bounds.
+    return o.votes.normals >= 0 && o.points >= p_.recover_min_points &&
+           o.height <= p_.recover_max_height && o.height >= p_.recover_min_height &&
+           o.width <= p_.recover_max_width && o.length <= p_.recover_max_length;
+}
+
+void Tracker::update(const std::vector<Object>& objects, const OcclusionQuery& occluded,
+                     std::vector<uint32_t>* object_track) {
+    ++scan_;
+    if (object_track) object_track->assign(objects.size(), 0);
+    for (auto& t : tracks_) {
+        ++t.scans;
+        predict(t);
+    }
+    // Track update (GNN): person objects against predicted positions, gated per track.
+    std::vector<int> persons;
+    for (size_t i = 0; i < objects.size(); ++i)
+        if (objects[i].person) persons.push_back(int(i));
+    const int nt = int(tracks_.size()), np = int(persons.size());
+    const float inf = std::numeric_limits<float>::infinity();
+    std::vector<float> cost(size_t(nt) * np, inf);
+    float max_gate = 0;
+    for (int a = 0; a < nt; ++a) {
+        const float g = gate_for(tracks_[size_t(a)]);
+        max_gate = std::max(max_gate, g);
+        for (int b = 0; b < np; ++b) {
+            const float d = bev(tracks_[size_t(a)].predicted, objects[size_t(persons[b])].centroid);
+            if (d <= g) cost[size_t(a) * np + b] = d;
+        }
+    }
+    const std::vector<int> match = p_.assignment == "hungarian"
+                                       ? assign_hungarian(cost, nt, np, max_gate)
+                                       : assign_greedy(cost, nt, np, max_gate);
+    std::vector<char> used(objects.size(), 0);
+    std::vector<char> matched(size_t(nt), 0);
+    for (int a = 0; a < nt; ++a) {
+        if (match[size_t(a)] < 0) continue;
+        const int oi = persons[size_t(match[size_t(a)])];
+        person_update(tracks_[size_t(a)], objects[size_t(oi)]);
+        used[size_t(oi)] = 1;
+        matched[size_t(a)] = 1;
+        if (object_track) (*object_track)[size_t(oi)] = tracks_[size_t(a)].id;
+    }
+    // Recover by distance (Alg. 3) for confirmed tracks without a person match.
+    const float rgate = p_.recover_gate_m * period_ / kReferencePeriod;
+    for (int a = 0; a < nt; ++a) {
+        Track& t = tracks_[size_t(a)];
+        if (matched[size_t(a)]) {
+            if (!t.confirmed && t.hits >= p_.confirm_hits) t.confirmed = true;
+            continue;
+        }
+        bool recovered = false;
+        if (t.confirmed) {
+            int best = -1;
+            float best_d = rgate;
+            for (size_t i = 0; i < objects.size(); ++i) {
+                if (used[i] || !loosely_person(objects[i])) continue;
+                const float d = bev(t.predicted, objects[i].centroid);
+                if (d <= best_d) {
+                    best_d = d;
+                    best = int(i);
+                }
+            }
+            if (best >= 0) {
+                used[size_t(best)] = 1;
+                recover_update(t, objects[size_t(best)]);
+                if (object_track) (*object_track)[size_t(best)] = t.id;
+                recovered = true;
+            }
+        }
+        if (recovered) continue;
+        // Occlusion-aware coasting: a hidden track does not use up its attempts.
+        if (p_.coast_occluded && t.confirmed && t.coasted < p_.max_coast && occluded &&
+            occluded(t.predicted)) {
+            t.coasting = true;
+            ++t.coasted;
+            continue;
+        }
+        t.coasting = false;
+        ++t.missed;
+    }
+    // Elimination: unconfirmed tracks that can no longer reach the threshold, lost tracks.
+    tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
+                                 [&](const Track& t) {
+                                     if (!t.confirmed)
+                                         return t.hits + (p_.confirm_window - t.scans) <
+                                                p_.confirm_hits;
+                                     return t.missed >= p_.max_missed;
+                                 }),
+                  tracks_.end());
+    // Track creation: a person object no track took (and no track already sits on).
+    for (int oi : persons) {
+        if (used[size_t(oi)]) continue;
+        const Object& o = objects[size_t(oi)];
+        bool near_track = false;
+        for (const auto& t : tracks_)
+            if (bev(t.centre, o.centroid) <= gate_for(t)) near_track = true;
+        if (near_track) continue;
+        Track t;
+        t.id = next_id_++;
+        t.scans = 1;
+        t.centre = o.centroid;
+        t.predicted = o.centroid;
+        t.kf_x = Eigen::Vector4f(o.centroid.x(), o.centroid.y(), 0, 0);
+        t.kf_p = Eigen::Vector4f(0.05f, 0.05f, 1.0f, 1.0f).asDiagonal();
+        person_update(t, o);
+        t.shift.setZero();
+        t.history.back().shift.setZero();
+        if (t.hits >= p_.confirm_hits) t.confirmed = true;
+        if (object_track) (*object_track)[size_t(oi)] = t.id;
+        tracks_.push_back(std::move(t));
+    }
+}
+
+std::vector<RoiSphere> Tracker::predicted_rois() const {
+    std::vector<RoiSphere> rois;
+    rois.reserve(tracks_.size());
+    for (const auto& t : tracks_) {
+        RoiSphere s;
+        s.radius = p_.roi_radius_m;
+        if (p_.prediction == "kalman") {
+            s.centre = Eigen::Vector3f(t.kf_x(0) + t.kf_x(2) * period_,
+                                       t.kf_x(1) + t.kf_x(3) * period_, t.centre.z());
+        } else {
+            s.centre = t.centre;
+            s.centre.head<2>() += velocity_per_scan(t) * float(t.missed + 1);
+        }
+        rois.push_back(s);
+    }
+    return rois;
+}
+
+TrackOutput Tracker::to_output(const Track& t) const {
+    TrackOutput o;
+    o.id = t.id;
+    o.state = !t.confirmed ? TrackState::Tentative
+                           : (t.coasting ? TrackState::Coasting : TrackState::Confirmed);
+    Eigen::Vector2f pos = t.centre.head<2>();
+    Eigen::Vector2f vel = velocity_per_scan(t) / period_;
+    if (p_.prediction == "kalman") {
+        pos = t.kf_x.head<2>();
+        vel = t.kf_x.tail<2>();
+    }
+    o.x = pos.x();
+    o.y = pos.y();
+    o.z = t.centre.z();
+    o.vx = vel.x();
+    o.vy = vel.y();
+    o.width = t.dims.x();
+    o.length = t.dims.y();
+    o.height = t.dims.z();
+    o.points = t.points;
+    o.age = t.scans - 1;
+    o.missed = t.missed;
+    return o;
+}
+
+void Tracker::outputs(std::vector<TrackOutput>& reported,
+                      std::vector<TrackOutput>* tentative) const {
+    reported.clear();
+    if (tentative) tentative->clear();
+    for (const auto& t : tracks_) {
+        if (t.confirmed)
+            reported.push_back(to_output(t));
+        else if (tentative)
+            tentative->push_back(to_output(t));
+    }
+}
+
+}  // namespace persontrack::perception
