@@ -5,16 +5,23 @@
 #include <set>
 #include <unordered_map>
 
-#include "persontrack/eval/hungarian.h"
 #include "persontrack/eval/metrics.h"
+#include "persontrack/perception/assignment.h"
 
 namespace persontrack::eval {
 namespace {
 
-// Lexicographic cost tiers (see metrics.h): forbidden >> hidden >> new pair >> distance.
-constexpr double kForbidden = 1e9;
-constexpr double kHidden = 1e6;
-constexpr double kNewPair = 1e3;
+// Lexicographic cost tiers (see metrics.h) for k possible pairs: each tier outweighs the sum of
+// everything below it, so the solver first maximises matches (the gate), then visible-person
+// matches, then continuing pairs, then minimises distance.
+struct Tiers {
+    float new_pair, hidden, gate;
+    Tiers(int k, double gate_m) {
+        new_pair = float(gate_m * k + 1.0);
+        hidden = float((new_pair + gate_m) * k + 1.0);
+        gate = hidden + new_pair + float(gate_m);
+    }
+};
 
 // 16-bit sensor frame ids wrap; extend them to a monotonic counter from a reference.
 struct Unwrapper {
@@ -128,19 +135,20 @@ Metrics score(const std::vector<TruthFrame>& truth, const std::vector<TrackFrame
 
         // Tracks are rows, persons columns.
         const int R = static_cast<int>(trk.size()), C = static_cast<int>(ppl.size());
-        std::vector<double> cost(size_t(R) * C);
+        const Tiers tier(std::min(R, C), params.gate_m);
+        std::vector<float> cost(size_t(R) * C);
         for (int r = 0; r < R; ++r) {
             for (int c = 0; c < C; ++c) {
                 const double d = bev(trk[r]->x, trk[r]->y, ppl[c].x, ppl[c].y);
-                double k = d;
-                if (d > params.gate_m) k += kForbidden;
-                if (!vis[c]) k += kHidden;
+                float k = float(d);
+                if (!vis[c]) k += tier.hidden;
                 auto pp = prev_pair.find(trk[r]->id);
-                if (pp == prev_pair.end() || pp->second != ppl[c].id) k += kNewPair;
-                cost[size_t(r) * C + c] = k;
+                if (pp == prev_pair.end() || pp->second != ppl[c].id) k += tier.new_pair;
+                cost[size_t(r) * C + c] = d > params.gate_m ? 2 * tier.gate : k;
             }
         }
-        const std::vector<int> assign = solve_assignment(cost, R, C);
+        // The perception layer's Hungarian solver: one implementation for tracker and scorer.
+        const std::vector<int> assign = perception::assign_hungarian(cost, R, C, tier.gate);
 
         std::vector<int> track_of_person(C, -1);
         std::unordered_map<int64_t, int> pairs;
@@ -149,7 +157,7 @@ Metrics score(const std::vector<TruthFrame>& truth, const std::vector<TrackFrame
             const int c = assign[r];
             if (c < 0) continue;
             const double d = bev(trk[r]->x, trk[r]->y, ppl[c].x, ppl[c].y);
-            if (d > params.gate_m) continue;  // the solver had to pair them; not a match
+            if (d > params.gate_m) continue;  // float rounding at the gate edge
             track_of_person[c] = r;
             pairs[trk[r]->id] = ppl[c].id;
             person_tracks.insert(trk[r]->id);
