@@ -29,10 +29,10 @@ struct Frame3 {
     V3 to_world(V3 l) const { return ax * l.x + ay * l.y + az * l.z; }
     V3 to_local(V3 w) const { return {dot(ax, w), dot(ay, w), dot(az, w)}; }
 };
-Frame3 yaw_frame(double yaw);                              // about +z
-Frame3 ypr_frame(double yaw, double pitch, double roll);   // R = Rz(yaw) Ry(pitch) Rx(roll)
-Frame3 compose(const Frame3& a, const Frame3& b);          // a * b
-Frame3 frame_from_z(V3 z_axis, V3 x_hint);                 // az = z_axis, ax ~ x_hint
+Frame3 yaw_frame(double yaw);                             // about +z
+Frame3 ypr_frame(double yaw, double pitch, double roll);  // R = Rz(yaw) Ry(pitch) Rx(roll)
+Frame3 compose(const Frame3& a, const Frame3& b);         // a * b
+Frame3 frame_from_z(V3 z_axis, V3 x_hint);                // az = z_axis, ax ~ x_hint
 
 constexpr double kPi = 3.14159265358979323846;
 inline double deg2rad(double d) { return d * kPi / 180.0; }
@@ -44,8 +44,8 @@ struct Primitive {
     PrimKind kind = PrimKind::Box;
     uint8_t material = 0;
     uint32_t owner = 0;
-    V3 c;           // Box/Ellipsoid centre; Capsule end a; Cylinder base centre
-    V3 b;           // Capsule end b
+    V3 c;                    // Box/Ellipsoid centre; Capsule end a; Cylinder base centre
+    V3 b;                    // Capsule end b
     V3 half{0.5, 0.5, 0.5};  // Box half extents / Ellipsoid radii (local axes)
     double radius = 0.1;     // Capsule/Cylinder radius
     double height = 1.0;     // Cylinder height (vertical, upward from c)

@@ -29,7 +29,7 @@ public:
     int width() const { return w_; }
     int height() const { return h_; }
 
-    void pixel(int col, int row, Rgb c);            // clipped
+    void pixel(int col, int row, Rgb c);                  // clipped
     void point(double x, double y, Rgb c, int size = 1);  // size x size pixels
     void line(double x0, double y0, double x1, double y1, Rgb c);
     // Rectangle of width (across heading) and length (along heading) centred at (x, y).
@@ -47,6 +47,14 @@ private:
     int w_, h_;
     std::vector<uint8_t> rgb_;
 };
+
+struct FrameTruth;
+
+// Scan points (3 floats per point, sensor frame; (0,0,0) = no return) coloured by height above
+// the floor; the floor is taken as the 3rd percentile of z and drawn light grey.
+void draw_points(Canvas& canvas, const std::vector<float>& xyz);
+// Truth boxes: persons in their id colour (dimmed when not visible), movers in grey.
+void draw_truth(Canvas& canvas, const FrameTruth& truth);
 
 // Height colour ramp for points: blue (low) .. red (high) over [z_lo, z_hi].
 Rgb height_colour(double z, double z_lo, double z_hi);

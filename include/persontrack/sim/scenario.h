@@ -28,10 +28,10 @@ struct SensorSpec {
     double range_noise_m = 0.011;  // 1-sigma, OS1 data sheet
     double min_range_m = 0.8;
     double max_range_m = 100.0;
-    double dropout = 0.002;        // random missing returns everywhere
+    double dropout = 0.002;  // random missing returns everywhere
     double accel_noise_g = 0.002, gyro_noise_dps = 0.05;
     int frame_id_start = 0;
-    double time_start_s = 100.0;   // sensor clock at frame 0 (TIME_FROM_INTERNAL_OSC)
+    double time_start_s = 100.0;  // sensor clock at frame 0 (TIME_FROM_INTERNAL_OSC)
     uint32_t init_id = 7340033;
     std::string prod_sn = "992101000280";
 };
@@ -46,47 +46,56 @@ struct Doorway {
 struct RoomSpec {
     P2 size{12.0, 7.0};  // L along x, W along y
     double height = 2.8;
-    std::string wall_material = "wall", floor_material = "carpet",
-                ceiling_material = "ceiling";
+    std::string wall_material = "wall", floor_material = "carpet", ceiling_material = "ceiling";
     std::vector<Doorway> doorways;
     double corridor_depth = 2.0;  // a doorway opens onto a corridor this deep
 };
 
 struct ObjectSpec {
     std::string name;
-    std::string type = "box";  // box or cylinder
-    P2 at{0, 0};               // footprint centre
-    double z = 0;              // base above the floor
+    std::string type = "box";             // box or cylinder
+    P2 at{0, 0};                          // footprint centre
+    double z = 0;                         // base above the floor
     std::array<double, 3> size{1, 1, 1};  // box: length (x), width (y), height
-    double radius = 0.2;                   // cylinder
+    double radius = 0.2;                  // cylinder
     double yaw_deg = 0;
     std::string material = "wood";
 };
 
 enum class ActionKind {
-    Walk, Stand, Turn, Crouch, Jump, JumpingJacks, Stretch, Sit, Pick, Place, WaitUntil
+    Walk,
+    Stand,
+    Turn,
+    Crouch,
+    Jump,
+    JumpingJacks,
+    Stretch,
+    Sit,
+    Pick,
+    Place,
+    WaitUntil
 };
 
 struct Action {
     ActionKind kind = ActionKind::Stand;
-    int line = 0;                 // in the scenario file, for messages
-    std::vector<P2> path;         // walk
-    double speed = 1.2;           // walk, m/s
-    double duration = 1.0;        // stand, crouch, jumping_jacks, stretch, sit; wait_until: time
-    double heading_deg = 0;       // turn: absolute heading
-    int count = 1;                // jump
-    std::string direction = "up"; // stretch: up, left, right, forward, back, all
-    std::string prop;             // pick/place
+    int line = 0;                  // in the scenario file, for messages
+    std::vector<P2> path;          // walk
+    double speed = 1.2;            // walk, m/s
+    double duration = 1.0;         // stand, crouch, jumping_jacks, stretch, sit; wait_until: time
+    double heading_deg = 0;        // turn: absolute heading
+    int count = 1;                 // jump
+    std::string direction = "up";  // stretch: up, left, right, forward, back, all
+    std::string prop;              // pick/place
 };
 
 struct PersonSpec {
     int id = 1;
-    double height = 1.75;   // 1.5-2.0 m
-    double build = 1.0;     // width scale, 0.8-1.3
+    double height = 1.75;  // 1.5-2.0 m
+    double build = 1.0;    // width scale, 0.8-1.3
     P2 start{0, 0};
     double heading_deg = 0;
-    double appear = 0;       // seconds; absent before
-    double vanish = 1e9;     // absent after
+    double appear = 0;    // seconds; absent before
+    double vanish = 1e9;  // absent after
     std::string shirt = "cotton_dark", trousers = "denim", skin = "skin", hair = "hair";
     std::vector<Action> script;
 };

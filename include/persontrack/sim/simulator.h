@@ -25,7 +25,7 @@ namespace persontrack::sim {
 
 struct SimFrame {
     int index = 0;
-    ouster::LidarScan scan;      // staggered, exactly what decoding this frame's packets gives
+    ouster::LidarScan scan;  // staggered, exactly what decoding this frame's packets gives
     FrameTruth truth;
     // Per pixel [row * w + col] of the staggered image: who was hit (0 = background or no
     // return) and the noise-free hit point in the sensor frame (0,0,0 for no return).
@@ -35,8 +35,8 @@ struct SimFrame {
 
 struct SimOptions {
     uint64_t seed = 1;
-    uint32_t src_ip = 0x7f000002;  // 127.0.0.2, the "sensor"
-    uint32_t dst_ip = 0x7f000001;  // 127.0.0.1
+    uint32_t src_ip = 0x7f000002;                     // 127.0.0.2, the "sensor"
+    uint32_t dst_ip = 0x7f000001;                     // 127.0.0.1
     uint64_t host_epoch_ns = 1797062400000000000ull;  // 2026-12-12T08:00:00Z; pcap times
 };
 

@@ -11,13 +11,13 @@ constexpr int kVisibleMinPoints = 20;  // DESIGN.md: a truth person counts with 
 
 struct ObjectTruth {
     int id = 0;
-    std::string kind;  // "person" for persons; cart, chair, door for movers
+    std::string kind;            // "person" for persons; cart, chair, door for movers
     double x = 0, y = 0, z = 0;  // box centre, sensor frame, metres
     double width = 0, length = 0, height = 0;
-    double heading = 0;          // radians, sensor frame, counter-clockwise from +x
-    std::string pose;            // walk, stand, crouch, ... / moving, still, swinging
-    int points = 0;              // lidar returns on the object in this frame
-    bool visible = false;        // points >= kVisibleMinPoints
+    double heading = 0;    // radians, sensor frame, counter-clockwise from +x
+    std::string pose;      // walk, stand, crouch, ... / moving, still, swinging
+    int points = 0;        // lidar returns on the object in this frame
+    bool visible = false;  // points >= kVisibleMinPoints
 };
 
 struct FrameTruth {

@@ -1,0 +1,486 @@
+// Ray caster: per-pixel rays from the sensor's own beam table, azimuth-binned object groups,
+// analytic room with doorways; then the sensor model (noise, dropouts, min range, intensities).
+#include "persontrack/sim/simulator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "persontrack/ouster/imu_packet.h"
+#include "persontrack/ouster/packet_format.h"
+#include "persontrack/ouster/xyz_lut.h"
+#include "persontrack/sim/body.h"
+#include "persontrack/sim/geometry.h"
+#include "persontrack/sim/motion.h"
+#include "persontrack/sim/packet_encoder.h"
+#include "persontrack/sim/rng.h"
+#include "persontrack/sim/sensor_model.h"
+
+namespace persontrack::sim {
+
+namespace {
+
+constexpr int kBins = 1024;                  // azimuth bins for culling
+constexpr double kCullMargin = 0.05;         // m: beam origins sit off the sensor axis
+constexpr uint64_t kImuPeriodNs = 10000000;  // 100 Hz
+constexpr uint64_t kLatencyNs = 60000;       // sensor -> capture host
+constexpr double kSignalScale = 12000.0;     // photons for albedo 1 at 1 m, normal incidence
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A set of solids with one bounding sphere: an object, a person, a mover.
+struct Group {
+    V3 centre;
+    double radius = 0;
+    uint32_t begin = 0, end = 0;  // into the primitive list
+};
+
+struct Bins {  // CSR lists of group indices per azimuth bin, plus groups around the sensor
+    std::vector<uint32_t> start, items, always;
+};
+
+int bin_of(double azimuth) {
+    const int b = int(std::floor((azimuth + kPi) / (2 * kPi) * kBins));
+    return ((b % kBins) + kBins) % kBins;
+}
+
+}  // namespace
+
+struct Simulator::State {
+    Scenario sc;
+    SimOptions opt;
+    ouster::SensorInfo info;
+    ouster::PacketFormat pf;
+    Timeline tl;
+    int w = 0, h = 0, frames = 0;
+    uint64_t period_ns = 0, start_ns = 0;
+    Frame3 pose;  // sensor -> room
+    V3 pose_t;
+    std::vector<V3> ray_o, ray_d;    // room frame
+    std::vector<V3> ray_os, ray_ds;  // sensor frame (for hit points)
+    std::vector<uint16_t> ray_bin;
+    double col0_azimuth = 0;  // sensor-frame azimuth of column 0
+    std::vector<Primitive> static_prims;
+    std::vector<Group> static_groups;
+    Bins static_bins;
+    int mat_wall = 0, mat_floor = 0, mat_ceiling = 0, mat_shoes = 0;
+    // Scratch reused between frames.
+    std::vector<Primitive> dyn_prims;
+    std::vector<Group> dyn_groups;
+    Bins dyn_bins;
+    std::vector<int> counts;
+
+    void build_bins(const std::vector<Group>& groups, Bins& bins) const;
+    void setup();
+    V3 to_sensor(V3 p) const { return pose.to_local(p - pose_t); }
+    double scan_time(double t_frame, double x, double y) const;
+    bool cast(size_t i, double& t, int& material, uint32_t& owner, V3& n) const;
+    double room_exit(V3 o, V3 d, int& material, V3& n) const;
+};
+
+void Simulator::State::build_bins(const std::vector<Group>& groups, Bins& bins) const {
+    bins.start.assign(kBins + 1, 0);
+    bins.items.clear();
+    bins.always.clear();
+    std::vector<std::pair<int, int>> span(groups.size(), {0, -1});  // empty: always list
+    for (size_t g = 0; g < groups.size(); ++g) {
+        const double dx = groups[g].centre.x - pose_t.x, dy = groups[g].centre.y - pose_t.y;
+        const double dist = std::hypot(dx, dy), r = groups[g].radius + kCullMargin;
+        if (dist <= r) {
+            bins.always.push_back(uint32_t(g));
+            continue;
+        }
+        const double az = std::atan2(dy, dx), half = std::asin(r / dist);
+        int b0 = int(std::floor((az - half + kPi) / (2 * kPi) * kBins));
+        int b1 = int(std::floor((az + half + kPi) / (2 * kPi) * kBins));
+        span[g] = {b0, b1};
+        for (int b = b0; b <= b1; ++b) bins.start[size_t(((b % kBins) + kBins) % kBins) + 1]++;
+    }
+    for (int b = 0; b < kBins; ++b) bins.start[size_t(b) + 1] += bins.start[size_t(b)];
+    bins.items.resize(bins.start[kBins]);
+    std::vector<uint32_t> fill(bins.start.begin(), bins.start.end() - 1);
+    for (size_t g = 0; g < groups.size(); ++g) {
+        if (span[g].second < span[g].first) continue;
+        for (int b = span[g].first; b <= span[g].second; ++b)
+            bins.items[fill[size_t(((b % kBins) + kBins) % kBins)]++] = uint32_t(g);
+    }
+}
+
+void Simulator::State::setup() {
+    info = make_sensor_info(sc.sensor, sc.base_dir);
+    pf = ouster::make_packet_format(info);
+    tl = build_timeline(sc);
+    w = info.columns_per_frame;
+    h = info.pixels_per_column;
+    frames = int(std::lround(sc.duration * info.frames_per_second));
+    period_ns = 1000000000ull / uint64_t(info.frames_per_second);
+    start_ns = uint64_t(std::llround(sc.sensor.time_start_s * 1e9));
+    pose = ypr_frame(deg2rad(sc.sensor.yaw_deg), deg2rad(sc.sensor.pitch_deg),
+                     deg2rad(sc.sensor.roll_deg));
+    pose_t = {sc.sensor.position[0], sc.sensor.position[1], sc.sensor.height};
+
+    const ouster::XYZLut lut = ouster::make_xyz_lut(info);
+    const size_t n = size_t(w) * h;
+    ray_o.resize(n);
+    ray_d.resize(n);
+    ray_os.resize(n);
+    ray_ds.resize(n);
+    ray_bin.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+        const V3 d{lut.direction[3 * i] * 1000, lut.direction[3 * i + 1] * 1000,
+                   lut.direction[3 * i + 2] * 1000};  // LUT is metres per mm of range
+        ray_os[i] = {lut.offset[3 * i], lut.offset[3 * i + 1], lut.offset[3 * i + 2]};
+        ray_ds[i] = normalized(d);
+        ray_o[i] = pose_t + pose.to_world(ray_os[i]);
+        ray_d[i] = normalized(pose.to_world(ray_ds[i]));
+        ray_bin[i] = uint16_t(bin_of(std::atan2(ray_d[i].y, ray_d[i].x)));
+    }
+    // Column 0's azimuth along the beam closest to the optical axis.
+    int r0 = 0;
+    for (int r = 1; r < h; ++r)
+        if (std::abs(info.beam_azimuth_angles[size_t(r)]) <
+            std::abs(info.beam_azimuth_angles[size_t(r0)]))
+            r0 = r;
+    const V3 d0 = ray_ds[size_t(r0) * w];
+    col0_azimuth = std::atan2(d0.y, d0.x) - deg2rad(-info.beam_azimuth_angles[size_t(r0)]);
+
+    auto mat = [&](const std::string& name) {
+        return std::max(0, find_material(sc.materials, name));
+    };
+    mat_wall = mat(sc.room.wall_material);
+    mat_floor = mat(sc.room.floor_material);
+    mat_ceiling = mat(sc.room.ceiling_material);
+    mat_shoes = mat("rubber");
+    for (const ObjectSpec& o : sc.objects) {
+        Group g;
+        g.begin = uint32_t(static_prims.size());
+        const uint8_t m = uint8_t(mat(o.material));
+        if (o.type == "cylinder") {
+            static_prims.push_back(
+                make_cylinder({o.at[0], o.at[1], o.z}, o.radius, o.size[2], m, 0));
+        } else {
+            static_prims.push_back(make_box({o.at[0], o.at[1], o.z + 0.5 * o.size[2]},
+                                            {0.5 * o.size[0], 0.5 * o.size[1], 0.5 * o.size[2]},
+                                            yaw_frame(deg2rad(o.yaw_deg)), m, 0));
+        }
+        g.end = uint32_t(static_prims.size());
+        bounding_sphere(static_prims[g.begin], g.centre, g.radius);
+        static_groups.push_back(g);
+    }
+    build_bins(static_groups, static_bins);
+}
+
+double Simulator::State::scan_time(double t_frame, double x, double y) const {
+    const V3 p = to_sensor({x, y, pose_t.z});
+    double a = col0_azimuth - std::atan2(p.y, p.x);  // the sweep turns clockwise
+    a = std::fmod(a, 2 * kPi);
+    if (a < 0) a += 2 * kPi;
+    return t_frame + a / (2 * kPi) / info.frames_per_second;
+}
+
+double Simulator::State::room_exit(V3 o, V3 d, int& material, V3& n) const {
+    const double L = sc.room.size[0], W = sc.room.size[1], Hr = sc.room.height;
+    const double tx = d.x > 1e-12 ? (L - o.x) / d.x : d.x < -1e-12 ? -o.x / d.x : kInf;
+    const double ty = d.y > 1e-12 ? (W - o.y) / d.y : d.y < -1e-12 ? -o.y / d.y : kInf;
+    const double tz = d.z > 1e-12 ? (Hr - o.z) / d.z : d.z < -1e-12 ? -o.z / d.z : kInf;
+    if (tz <= tx && tz <= ty) {
+        material = d.z > 0 ? mat_ceiling : mat_floor;
+        n = {0, 0, d.z > 0 ? -1.0 : 1.0};
+        return tz;
+    }
+    const bool xwall = tx < ty;
+    const double t = xwall ? tx : ty;
+    const V3 q = o + d * t;
+    const char* wall = xwall ? (d.x > 0 ? "east" : "west") : (d.y > 0 ? "north" : "south");
+    const double along = xwall ? q.y : q.x;
+    for (const Doorway& dw : sc.room.doorways) {
+        if (dw.wall != wall || std::abs(along - dw.at) > 0.5 * dw.width || q.z > dw.height)
+            continue;
+        // Through the doorway into a corridor: its far wall, floor or ceiling.
+        const double D = sc.room.corridor_depth;
+        const double tf = xwall ? (d.x > 0 ? (L + D - o.x) / d.x : (-D - o.x) / d.x)
+                                : (d.y > 0 ? (W + D - o.y) / d.y : (-D - o.y) / d.y);
+        if (tz < tf) {
+            material = d.z > 0 ? mat_ceiling : mat_floor;
+            n = {0, 0, d.z > 0 ? -1.0 : 1.0};
+            return tz;
+        }
+        material = mat_wall;
+        n = xwall ? V3{d.x > 0 ? -1.0 : 1.0, 0, 0} : V3{0, d.y > 0 ? -1.0 : 1.0, 0};
+        return tf;
+    }
+    material = mat_wall;
+    n = xwall ? V3{d.x > 0 ? -1.0 : 1.0, 0, 0} : V3{0, d.y > 0 ? -1.0 : 1.0, 0};
+    return t;
+}
+
+bool Simulator::State::cast(size_t i, double& t, int& material, uint32_t& owner, V3& n) const {
+    const V3 o = ray_o[i], d = ray_d[i];
+    t = room_exit(o, d, material, n);
+    owner = 0;
+    const int bin = ray_bin[i];
+    auto test_group = [&](const Group& g, const std::vector<Primitive>& prims) {
+        const V3 oc = o - g.centre;
+        const double b = dot(oc, d), c = dot(oc, oc) - g.radius * g.radius;
+        const double disc = b * b - c;
+        if (disc < 0) return;
+        const double sq = std::sqrt(disc);
+        if (-b + sq <= 0 || -b - sq >= t) return;
+        for (uint32_t k = g.begin; k < g.end; ++k) {
+            double tk;
+            V3 nk;
+            if (intersect(prims[k], o, d, 1e-6, t, tk, nk)) {
+                t = tk;
+                n = nk;
+                material = prims[k].material;
+                owner = prims[k].owner;
+            }
+        }
+    };
+    auto test_bins = [&](const Bins& bins, const std::vector<Group>& groups,
+                         const std::vector<Primitive>& prims) {
+        for (uint32_t k : bins.always) test_group(groups[k], prims);
+        for (uint32_t k = bins.start[size_t(bin)]; k < bins.start[size_t(bin) + 1]; ++k)
+            test_group(groups[bins.items[k]], prims);
+    };
+    test_bins(static_bins, static_groups, static_prims);
+    test_bins(dyn_bins, dyn_groups, dyn_prims);
+    return std::isfinite(t);
+}
+
+Simulator::Simulator(Scenario scenario, uint64_t seed)
+    : Simulator(std::move(scenario), SimOptions{seed}) {}
+
+Simulator::Simulator(Scenario scenario, const SimOptions& options)
+    : state_(std::make_unique<State>()) {
+    state_->sc = std::move(scenario);
+    state_->opt = options;
+    state_->setup();
+}
+
+Simulator::~Simulator() = default;
+Simulator::Simulator(Simulator&&) noexcept = default;
+Simulator& Simulator::operator=(Simulator&&) noexcept = default;
+
+const Scenario& Simulator::scenario() const { return state_->sc; }
+const ouster::SensorInfo& Simulator::info() const { return state_->info; }
+const ouster::PacketFormat& Simulator::format() const { return state_->pf; }
+int Simulator::frame_count() const { return state_->frames; }
+double Simulator::frame_period_s() const { return 1.0 / state_->info.frames_per_second; }
+
+void Simulator::frame(int index, SimFrame& out) {
+    State& s = *state_;
+    const Scenario& sc = s.sc;
+    const int w = s.w, h = s.h;
+    const double t_frame = double(index) / s.info.frames_per_second;
+    const uint64_t frame_ns = s.start_ns + uint64_t(index) * s.period_ns;
+    Rng rng(mix_seed(s.opt.seed, uint64_t(index), 1));
+
+    // Moving things, each posed at the moment the sweep passes over it (rolling shutter).
+    s.dyn_prims.clear();
+    s.dyn_groups.clear();
+    out.truth = FrameTruth{};
+    out.truth.index = index;
+    out.truth.frame_id = uint16_t((sc.sensor.frame_id_start + index) & 0xffff);
+    out.truth.sensor_time_ns = frame_ns;
+    auto to_truth = [&](const TruthBox& b, int id, const std::string& kind,
+                        const std::string& pose) {
+        ObjectTruth o;
+        o.id = id;
+        o.kind = kind;
+        const V3 c = s.to_sensor(b.centre);
+        o.x = c.x;
+        o.y = c.y;
+        o.z = c.z;
+        o.width = b.width;
+        o.length = b.length;
+        o.height = b.height;
+        double hd = b.heading - deg2rad(sc.sensor.yaw_deg);
+        hd = std::atan2(std::sin(hd), std::cos(hd));
+        o.heading = hd;
+        o.pose = pose;
+        return o;
+    };
+    auto close_group = [&](uint32_t begin, const TruthBox& b) {
+        Group g;
+        g.begin = begin;
+        g.end = uint32_t(s.dyn_prims.size());
+        g.centre = b.centre;
+        g.radius =
+            0.5 * std::sqrt(b.width * b.width + b.length * b.length + b.height * b.height) + 0.02;
+        s.dyn_groups.push_back(g);
+    };
+    std::vector<int> prop_holder(sc.props.size(), -1);
+    for (size_t p = 0; p < sc.props.size(); ++p) {
+        const PropState ps = prop_state(sc, s.tl, int(p), t_frame);
+        prop_holder[p] = ps.holder;
+        if (ps.holder >= 0) continue;
+        const PropSpec& spec = sc.props[p];
+        const uint32_t begin = uint32_t(s.dyn_prims.size());
+        const uint8_t m = uint8_t(std::max(0, find_material(sc.materials, spec.material)));
+        s.dyn_prims.push_back(make_box({ps.at[0], ps.at[1], 0.5 * spec.size[2]},
+                                       {0.5 * spec.size[0], 0.5 * spec.size[1], 0.5 * spec.size[2]},
+                                       Frame3{}, m, 0));
+        TruthBox b;
+        b.centre = s.dyn_prims.back().c;
+        b.width = spec.size[1];
+        b.length = spec.size[0];
+        b.height = spec.size[2];
+        close_group(begin, b);
+    }
+    auto mat = [&](const std::string& name) {
+        return std::max(0, find_material(sc.materials, name));
+    };
+    for (size_t p = 0; p < sc.persons.size(); ++p) {
+        const PersonSpec& spec = sc.persons[p];
+        BodyState st = person_state(s.tl.persons[p], t_frame);
+        if (!st.present) continue;
+        st = person_state(s.tl.persons[p], s.scan_time(t_frame, st.x, st.y));
+        if (!st.present) continue;
+        const PropSpec* held = nullptr;
+        int held_mat = 0;
+        for (size_t q = 0; q < sc.props.size(); ++q)
+            if (prop_holder[q] == int(p)) {
+                held = &sc.props[q];
+                held_mat = mat(held->material);
+            }
+        if (!held) st.pose = st.pose == "carry" ? "walk" : st.pose;
+        MaterialIds ids{mat(spec.shirt), mat(spec.trousers), mat(spec.skin), mat(spec.hair),
+                        s.mat_shoes};
+        const uint32_t begin = uint32_t(s.dyn_prims.size());
+        const TruthBox b =
+            add_person(spec, st, ids, held, held_mat, uint32_t(spec.id), s.dyn_prims);
+        close_group(begin, b);
+        out.truth.persons.push_back(to_truth(b, spec.id, "person", st.pose));
+    }
+    for (const MoverSpec& m : sc.movers) {
+        MoverState ms = mover_state(m, t_frame);
+        if (m.kind != "door") ms = mover_state(m, s.scan_time(t_frame, ms.x, ms.y));
+        const uint32_t begin = uint32_t(s.dyn_prims.size());
+        const TruthBox b = add_mover(m, ms, mat(m.material), uint32_t(m.id), s.dyn_prims);
+        close_group(begin, b);
+        out.truth.movers.push_back(to_truth(b, m.id, m.kind,
+                                            m.kind == "door" ? (ms.moving ? "swinging" : "still")
+                                                             : (ms.moving ? "moving" : "still")));
+    }
+    s.build_bins(s.dyn_groups, s.dyn_bins);
+
+    // Cast every pixel and apply the sensor model.
+    ouster::LidarScan& scan = out.scan;
+    if (scan.w != w || scan.h != h) scan = ouster::LidarScan(w, h, false);
+    const size_t n = size_t(w) * h;
+    out.owner.assign(n, 0);
+    out.hit_xyz.assign(3 * n, 0.0f);
+    int max_id = 0;
+    for (const auto& p : sc.persons) max_id = std::max(max_id, p.id);
+    for (const auto& m : sc.movers) max_id = std::max(max_id, m.id);
+    s.counts.assign(size_t(max_id) + 1, 0);
+    const bool legacy = s.pf.profile == ouster::LidarProfile::Legacy;
+    const uint32_t max_range_mm = legacy ? 0x000fffff : 0x0007ffff;
+    const SensorSpec& ss = sc.sensor;
+    for (size_t i = 0; i < n; ++i) {
+        double t;
+        int material;
+        uint32_t owner;
+        V3 nrm;
+        const bool hit = s.cast(i, t, material, owner, nrm);
+        const Material& m = sc.materials[size_t(material)];
+        const double u_drop = rng.uniform(), noise = rng.normal(), u_sig = rng.normal();
+        const double u_nir = rng.normal();
+        const double ambient = hit ? m.ambient : 0.05;
+        scan.near_ir[i] = uint16_t(std::clamp(30.0 + 420.0 * ambient + 10.0 * u_nir, 0.0, 65535.0));
+        scan.range[i] = 0;
+        scan.signal[i] = 0;
+        scan.reflectivity[i] = 0;
+        if (!hit || t < ss.min_range_m || t > ss.max_range_m) continue;
+        if (u_drop < ss.dropout + m.dropout) continue;
+        const double cosi = std::clamp(-dot(nrm, s.ray_d[i]), 0.05, 1.0);
+        const double r = std::max(t + ss.range_noise_m * noise, 0.001);
+        const uint32_t mm = uint32_t(std::min<double>(std::lround(r * 1000.0), max_range_mm));
+        if (mm == 0) continue;
+        scan.range[i] = mm;
+        const double sig = m.reflectivity * cosi * kSignalScale / std::max(r * r, 0.25);
+        scan.signal[i] = uint16_t(std::clamp(sig + std::sqrt(sig) * u_sig + 1.0, 1.0, 65535.0));
+        const double refl = m.reflectivity * (0.3 + 0.7 * cosi);
+        scan.reflectivity[i] =
+            uint8_t(refl <= 1.0 ? std::clamp(std::lround(refl * 100.0), 1L, 100L)
+                                : std::clamp(100L + std::lround((refl - 1.0) * 20.0), 101L, 255L));
+        out.owner[i] = owner;
+        if (owner) s.counts[owner]++;
+        const V3 q = s.ray_os[i] + s.ray_ds[i] * t;
+        out.hit_xyz[3 * i] = float(q.x);
+        out.hit_xyz[3 * i + 1] = float(q.y);
+        out.hit_xyz[3 * i + 2] = float(q.z);
+    }
+    std::fill(scan.flags.begin(), scan.flags.end(), uint8_t(0));
+    for (int c = 0; c < w; ++c) {
+        scan.timestamp[size_t(c)] = frame_ns + uint64_t(c) * s.period_ns / uint64_t(w);
+        scan.measurement_id[size_t(c)] = uint16_t(c);
+        scan.status[size_t(c)] = legacy ? 0xffffffffu : 0x1u;
+        scan.encoder_count[size_t(c)] = legacy ? uint32_t(uint64_t(c) * 90112 / uint64_t(w)) : 0;
+    }
+    scan.frame_id = out.truth.frame_id;
+    scan.init_id = legacy ? 0 : s.info.init_id;
+    scan.prod_sn = legacy ? 0 : std::strtoull(s.info.prod_sn.c_str(), nullptr, 10);
+    scan.packets = w / s.pf.columns_per_packet;
+    scan.valid_columns = w;
+    out.index = index;
+    for (auto& o : out.truth.persons) {
+        o.points = s.counts[size_t(o.id)];
+        o.visible = o.points >= kVisibleMinPoints;
+    }
+    for (auto& o : out.truth.movers) {
+        o.points = s.counts[size_t(o.id)];
+        o.visible = o.points >= kVisibleMinPoints;
+    }
+}
+
+std::vector<io::UdpDatagram> Simulator::datagrams(const SimFrame& f) const {
+    const State& s = *state_;
+    std::vector<io::UdpDatagram> out;
+    const auto packets = encode_lidar_packets(s.pf, f.scan);
+    const int cpp = s.pf.columns_per_packet;
+    for (size_t k = 0; k < packets.size(); ++k) {
+        io::UdpDatagram d;
+        const int last = std::min(int(k + 1) * cpp, s.w) - 1;
+        d.timestamp_ns = s.opt.host_epoch_ns + f.scan.timestamp[size_t(last)] + kLatencyNs;
+        d.src_ip = s.opt.src_ip;
+        d.dst_ip = s.opt.dst_ip;
+        d.src_port = uint16_t(s.info.udp_port_lidar);
+        d.dst_port = uint16_t(s.info.udp_port_lidar);
+        d.payload = packets[k];
+        out.push_back(std::move(d));
+    }
+    // IMU: gravity seen through the mounting tilt, plus white noise, at 100 Hz.
+    const uint64_t t0 = s.start_ns + uint64_t(f.index) * s.period_ns, t1 = t0 + s.period_ns;
+    const V3 g = s.pose.to_local({0, 0, 1});  // accelerometer reads +1 g up at rest
+    for (uint64_t t = (t0 + kImuPeriodNs - 1) / kImuPeriodNs * kImuPeriodNs; t < t1;
+         t += kImuPeriodNs) {
+        Rng rng(mix_seed(s.opt.seed, t / kImuPeriodNs, 2));
+        ouster::ImuSample smp;
+        smp.sys_timestamp_ns = t + 20000;
+        smp.accel_timestamp_ns = t;
+        smp.gyro_timestamp_ns = t;
+        const double an = s.sc.sensor.accel_noise_g, gn = s.sc.sensor.gyro_noise_dps;
+        smp.accel_g[0] = float(g.x + an * rng.normal());
+        smp.accel_g[1] = float(g.y + an * rng.normal());
+        smp.accel_g[2] = float(g.z + an * rng.normal());
+        for (float& v : smp.gyro_dps) v = float(gn * rng.normal());
+        io::UdpDatagram d;
+        d.timestamp_ns = s.opt.host_epoch_ns + t + kLatencyNs;
+        d.src_ip = s.opt.src_ip;
+        d.dst_ip = s.opt.dst_ip;
+        d.src_port = uint16_t(s.info.udp_port_imu);
+        d.dst_port = uint16_t(s.info.udp_port_imu);
+        d.payload.resize(ouster::kImuPacketSize);
+        ouster::write_imu_packet(smp, d.payload.data());
+        out.push_back(std::move(d));
+    }
+    std::stable_sort(out.begin(), out.end(),
+                     [](const io::UdpDatagram& a, const io::UdpDatagram& b) {
+                         return a.timestamp_ns < b.timestamp_ns;
+                     });
+    return out;
+}
+
+}  // namespace persontrack::sim
