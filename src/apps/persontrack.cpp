@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
     persontrack::cli::add_digest(app, exit_code);
     persontrack::cli::add_dump(app, exit_code);
     persontrack::cli::add_eval(app, exit_code);
+    persontrack::cli::add_replay(app, exit_code);
     persontrack::cli::add_sim(app, exit_code);
     persontrack::cli::add_render(app, exit_code);
     try {

@@ -10,6 +10,7 @@ void add_info(CLI::App& app, int& exit_code);
 void add_digest(CLI::App& app, int& exit_code);
 void add_dump(CLI::App& app, int& exit_code);
 void add_eval(CLI::App& app, int& exit_code);
+void add_replay(CLI::App& app, int& exit_code);
 void add_sim(CLI::App& app, int& exit_code);
 void add_render(CLI::App& app, int& exit_code);
 

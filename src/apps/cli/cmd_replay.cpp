@@ -1,0 +1,153 @@
+// `persontrack replay`: a capture through the pipeline offline, writing the daemon's TRACKS lines.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "persontrack/daemon/config.h"
+#include "persontrack/daemon/offline_replay.h"
+#include "persontrack/exit_codes.h"
+
+namespace persontrack::cli {
+namespace {
+
+struct ReplayCliOptions {
+    std::string pcap, meta, out = "-", rate = "max", preset, config;
+    std::vector<std::string> sets;
+    bool virtual_clock = false, zero_latency = false, quiet = false;
+    int64_t frames = -1;
+    int lidar_port = 0;
+};
+
+// "max" or a positive number; false otherwise.
+bool parse_rate(const std::string& text, double& rate) {
+    if (text == "max") {
+        rate = 0;
+        return true;
+    }
+    try {
+        size_t used = 0;
+        rate = std::stod(text, &used);
+        return used == text.size() && rate > 0;
+    } catch (const std::exception&) {
+        return false;
+    }
+}
+
+int run_replay(const ReplayCliOptions& c) {
+    daemon::ReplayOptions o;
+    o.pcap_path = c.pcap;
+    o.meta_path = c.meta;
+    o.virtual_clock = c.virtual_clock;
+    o.zero_latency = c.zero_latency;
+    o.max_frames = c.frames;
+    o.lidar_port = c.lidar_port;
+    if (!parse_rate(c.rate, o.rate)) {
+        std::cerr << "persontrack replay: --rate " << c.rate << ": expected a number > 0 or max\n";
+        return kExitUsage;
+    }
+    // Pipeline settings through the daemon's own config rules, so both runs mean the same keys.
+    try {
+        std::vector<daemon::Override> overrides;
+        if (!c.preset.empty()) overrides.push_back({"pipeline.preset", c.preset});
+        for (const auto& s : c.sets) {
+            daemon::Override ov = daemon::parse_override(s);
+            if (ov.key.rfind("pipeline.", 0) != 0) {
+                std::cerr << "persontrack replay: --set " << s
+                          << ": only pipeline.* keys apply to a replay\n";
+                return kExitUsage;
+            }
+            overrides.push_back(ov);
+        }
+        const daemon::DaemonConfig cfg = daemon::load_config(c.config, overrides);
+        o.params = cfg.pipeline;
+        o.frame_period_from_sensor = !cfg.frame_period_set;
+    } catch (const daemon::ConfigError& e) {
+        std::cerr << "persontrack replay: " << e.what() << "\n";
+        return kExitConfig;
+    }
+
+    std::ofstream file;
+    std::ostream* out = &std::cout;
+    if (c.out != "-") {
+        file.open(c.out, std::ios::binary | std::ios::trunc);
+        if (!file) {
+            std::cerr << "persontrack replay: " << c.out << ": cannot open for writing\n";
+            return kExitCantCreat;
+        }
+        out = &file;
+    }
+
+    double last_report = 0;
+    auto progress = [&](const daemon::ReplayStats& s) {
+        if (c.quiet || s.wall_s - last_report < 2.0) return;
+        last_report = s.wall_s;
+        std::fprintf(stderr, "replay: %llu frames, %llu skipped, %.1f s of capture in %.1f s\n",
+                     (unsigned long long)s.processed, (unsigned long long)s.skipped, s.capture_s,
+                     s.wall_s);
+    };
+    try {
+        const daemon::ReplayStats s = daemon::run_offline_replay(
+            o,
+            [&](const perception::FrameResult&, const std::string& line) { *out << line << '\n'; },
+            progress);
+        out->flush();
+        if (!*out) {
+            std::cerr << "persontrack replay: " << c.out << ": write failed\n";
+            return kExitIoErr;
+        }
+        if (!c.quiet) {
+            std::fprintf(stderr,
+                         "replay: %llu scans, %llu processed, %llu skipped; processing median "
+                         "%.2f ms, max %.2f ms; %llu lidar packets (%llu dropped), %llu lost "
+                         "columns\n",
+                         (unsigned long long)s.scans, (unsigned long long)s.processed,
+                         (unsigned long long)s.skipped, s.processing_ms_median, s.processing_ms_max,
+                         (unsigned long long)s.lidar_packets,
+                         (unsigned long long)(s.batcher.wrong_size + s.batcher.bad_crc +
+                                              s.batcher.late_packets),
+                         (unsigned long long)s.batcher.lost_columns);
+        }
+        if (s.scans == 0) {
+            std::cerr << "persontrack replay: " << c.pcap << ": no lidar scan in the capture\n";
+            return kExitDataErr;
+        }
+        return kExitOk;
+    } catch (const daemon::ReplayError& e) {
+        std::cerr << "persontrack replay: " << e.what() << "\n";
+        return e.exit_code;
+    } catch (const std::exception& e) {
+        std::cerr << "persontrack replay: " << c.pcap << ": " << e.what() << "\n";
+        return kExitSoftware;
+    }
+}
+
+}  // namespace
+
+void add_replay(CLI::App& app, int& exit_code) {
+    auto c = std::make_shared<ReplayCliOptions>();
+    auto* cmd = app.add_subcommand(
+        "replay", "Run the pipeline on a capture offline, writing the daemon's TRACKS lines");
+    cmd->add_option("pcap", c->pcap, "Capture (.pcap)")->required();
+    cmd->add_option("--meta", c->meta, "Sensor metadata JSON (default: X.json beside X.pcap)");
+    cmd->add_option("--rate", c->rate,
+                    "max: every frame at full speed; R: R x real time, skipping frames the "
+                    "pipeline cannot finish in time")
+        ->default_str("max");
+    cmd->add_option("--out", c->out, "TRACKS lines to this file ('-': stdout)")->default_str("-");
+    cmd->add_option("--preset", c->preset, "Pipeline preset: default or paper");
+    cmd->add_option("--set", c->sets, "Override one pipeline key: pipeline.key=value");
+    cmd->add_option("--config", c->config, "Take the pipeline section of this daemon config");
+    cmd->add_flag("--virtual-clock", c->virtual_clock,
+                  "With --rate: skip frames as in real time, without waiting");
+    cmd->add_flag("--zero-latency", c->zero_latency,
+                  "Write latency_ms 0 so repeated runs are byte-identical");
+    cmd->add_option("--frames", c->frames, "Stop after N scans")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--lidar-port", c->lidar_port, "Lidar UDP port (default: the metadata's)")
+        ->check(CLI::Range(1, 65535));
+    cmd->add_flag("--quiet,-q", c->quiet, "No progress or summary on stderr");
+    cmd->callback([c, &exit_code] { exit_code = run_replay(*c); });
+}
+
+}  // namespace persontrack::cli
