@@ -78,6 +78,7 @@ LidarPacketHeader read_packet_header(const PacketFormat& pf, const uint8_t* pack
     h.frame_id = load<uint16_t>(packet + 2);
     h.init_id = load<uint32_t>(packet + 4) & 0x00ffffffu;
     h.prod_sn = load<uint64_t>(packet + 7) & 0x000000ffffffffffull;
+    h.alert_flags = packet[12];
     h.countdown_thermal_shutdown = packet[16];
     h.countdown_shot_limiting = packet[17];
     h.thermal_shutdown = packet[18] & 0x0f;

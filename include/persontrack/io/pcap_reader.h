@@ -23,6 +23,7 @@ struct PcapCounters {
     uint64_t non_udp = 0;             // records that are not UDP over IPv4
     uint64_t malformed = 0;           // truncated or inconsistent headers
     bool truncated_file = false;      // last record cut short
+    std::string error;                // libpcap's message when reading stopped early
 };
 
 class PcapReader {

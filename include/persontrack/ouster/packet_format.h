@@ -35,8 +35,9 @@ bool profile_for_packet_size(size_t size, int pixels_per_column, int columns_per
 struct LidarPacketHeader {
     uint16_t packet_type = 0;
     uint16_t frame_id = 0;
-    uint32_t init_id = 0;  // 24 bits
-    uint64_t prod_sn = 0;  // 40 bits
+    uint32_t init_id = 0;     // 24 bits
+    uint64_t prod_sn = 0;     // 40 bits
+    uint8_t alert_flags = 0;  // byte 12 (FW 3.x: cursor/overflow/active)
     uint8_t countdown_thermal_shutdown = 0;
     uint8_t countdown_shot_limiting = 0;
     uint8_t thermal_shutdown = 0;
@@ -49,8 +50,8 @@ const uint8_t* nth_col(const PacketFormat& pf, int n, const uint8_t* packet);
 uint64_t col_timestamp(const PacketFormat& pf, const uint8_t* col);
 uint16_t col_measurement_id(const PacketFormat& pf, const uint8_t* col);
 uint32_t col_status(const PacketFormat& pf, const uint8_t* col);
-uint16_t col_frame_id(const PacketFormat& pf, const uint8_t* col);    // LEGACY only
-uint32_t col_encoder(const PacketFormat& pf, const uint8_t* col);     // LEGACY only
+uint16_t col_frame_id(const PacketFormat& pf, const uint8_t* col);  // LEGACY only
+uint32_t col_encoder(const PacketFormat& pf, const uint8_t* col);   // LEGACY only
 
 // FW 3.x packets end with a CRC64 (ECMA-182, reflected) of everything before it.
 uint64_t crc64(const uint8_t* data, size_t size);

@@ -3,6 +3,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "persontrack/ouster/lidar_scan.h"
 #include "persontrack/ouster/packet_format.h"
@@ -11,42 +13,64 @@
 namespace persontrack::ouster {
 
 struct BatcherCounters {
-    uint64_t packets = 0;            // accepted lidar packets
-    uint64_t wrong_size = 0;         // dropped: size fits no packet of this metadata
-    uint64_t bad_crc = 0;            // dropped: CRC64 mismatch
-    uint64_t bad_measurement_id = 0; // columns dropped: measurement id >= columns_per_frame
-    uint64_t invalid_columns = 0;    // columns with status bit 0 clear
-    uint64_t lost_columns = 0;       // columns never received in emitted scans
+    uint64_t packets = 0;             // accepted lidar packets
+    uint64_t wrong_size = 0;          // dropped: size fits no packet of this metadata
+    uint64_t bad_crc = 0;             // dropped: CRC64 mismatch
+    uint64_t crc_ok = 0;              // packets whose CRC64 footer verified
+    uint64_t bad_measurement_id = 0;  // columns dropped: measurement id >= columns_per_frame
+    uint64_t invalid_columns = 0;     // columns with status bit 0 clear
+    uint64_t lost_columns = 0;        // columns never received in emitted scans
     uint64_t complete_scans = 0;
     uint64_t incomplete_scans = 0;
     uint64_t late_packets = 0;       // dropped: belonged to an already emitted scan
     uint64_t init_id_changes = 0;    // sensor restarts seen
+    uint64_t unfinished_at_end = 0;  // flush(): the capture ended inside this scan; not emitted
+    uint64_t discarded_scans = 0;    // partial scans dropped (init_id change, stale by 2+ frames)
     size_t last_wrong_size = 0;      // size of the last wrong-size packet, for the error message
 };
+
+// One plain line when packets did not fit the metadata, e.g. "1200 packets had 8448 bytes but the
+// metadata expects 6464: does udp_profile_lidar match the capture?"; empty when all fit.
+std::string size_mismatch_message(const BatcherCounters& counters, const PacketFormat& pf);
 
 class ScanBatcher {
 public:
     explicit ScanBatcher(const SensorInfo& info);
 
-    // Feeds one lidar UDP payload. Returns true when a scan finished; it is then moved into out.
+    // Feeds one lidar UDP payload. Returns true when a scan finished; it is then moved into out
+    // (swapped: pass the same out every time and no memory is allocated in steady state).
     bool add(const uint8_t* packet, size_t size, LidarScan& out);
-    // Emits the scan still being assembled (end of a capture). False if there is none.
+    // Emits the scans still being assembled (end of a capture), oldest first; call until false.
+    // A last scan the capture ended inside (its final column never came) is dropped and counted.
     bool flush(LidarScan& out);
 
     const BatcherCounters& counters() const { return counters_; }
     const PacketFormat& format() const { return pf_; }
 
+    // Packets of the next frame to wait for before emitting an unfinished scan (reordering).
+    static constexpr int kReorderPackets = 2;
+
 private:
+    // A scan being assembled: per column 0 = never seen, 1 = seen invalid, 2 = data written.
+    struct Slot {
+        LidarScan scan;
+        std::vector<uint8_t> state;
+        int received = 0;
+        int packets_seen = 0;
+        bool active = false;
+    };
+    void start(Slot& slot, uint16_t frame_id, const LidarPacketHeader& hdr);
+    void write_packet(Slot& slot, const uint8_t* packet);
+    void emit(LidarScan& out);  // slot_[0] -> out, slot_[1] becomes slot_[0]
+    void discard(Slot& slot);
+
     PacketFormat pf_;
     BatcherCounters counters_;
-    // Implementation state lives in scan_batcher.cpp; kept as plain members there.
-    LidarScan current_;
-    LidarScan next_;
-    bool have_current_ = false;
-    bool have_next_ = false;
+    Slot slot_[2];  // [0] the oldest open scan, [1] the following frame
     bool emitted_any_ = false;
     uint16_t last_emitted_frame_ = 0;
     uint32_t init_id_ = 0;
+    bool seen_packet_ = false;
     bool check_crc_ = false;
 };
 

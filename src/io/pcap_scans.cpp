@@ -1,0 +1,46 @@
+// decode_capture: PcapReader -> port demux -> ScanBatcher -> callbacks.
+#include "persontrack/io/pcap_scans.h"
+
+namespace persontrack::io {
+
+CaptureStats decode_capture(const std::string& path, const ouster::SensorInfo& info,
+                            const CaptureCallbacks& cb, int lidar_port, int imu_port) {
+    if (lidar_port < 0) lidar_port = info.udp_port_lidar;
+    if (imu_port < 0) imu_port = info.udp_port_imu;
+    PcapReader reader(path);
+    ouster::ScanBatcher batcher(info);
+    CaptureStats st;
+    UdpDatagram d;
+    ouster::LidarScan scan;
+    bool go = true;
+    auto deliver = [&](const ouster::LidarScan& s) {
+        ++st.scans;
+        if (cb.on_scan && !cb.on_scan(s)) go = false;
+    };
+    while (go && reader.next(d)) {
+        const bool to_lidar = d.dst_port == lidar_port;
+        const bool to_imu = d.dst_port == imu_port;
+        // One port for both streams (a supported sensor setting): IMU packets are the 48-byte ones.
+        const bool is_imu = to_imu && (!to_lidar || d.payload.size() == ouster::kImuPacketSize);
+        if (is_imu) {
+            ++st.imu_datagrams;
+            if (cb.on_imu)
+                if (auto s = ouster::parse_imu_packet(d.payload.data(), d.payload.size()))
+                    cb.on_imu(d, *s);
+            continue;
+        }
+        if (!to_lidar) {
+            ++st.other_datagrams;
+            continue;
+        }
+        ++st.lidar_datagrams;
+        if (cb.on_lidar_packet) cb.on_lidar_packet(d);
+        if (batcher.add(d.payload.data(), d.payload.size(), scan)) deliver(scan);
+    }
+    while (go && batcher.flush(scan)) deliver(scan);
+    st.pcap = reader.counters();
+    st.batcher = batcher.counters();
+    return st;
+}
+
+}  // namespace persontrack::io

@@ -1,0 +1,228 @@
+// Decode digest in the SDK's format: md5 of little-endian arrays, packet by packet and per scan.
+#include "persontrack/ouster/digest.h"
+
+#include <openssl/evp.h>
+
+#include <cstring>
+#include <stdexcept>
+
+namespace persontrack::ouster {
+
+struct Md5::Ctx {
+    EVP_MD_CTX* ctx = nullptr;
+};
+
+Md5::Md5() : ctx_(std::make_unique<Ctx>()) {
+    ctx_->ctx = EVP_MD_CTX_new();
+    if (!ctx_->ctx || EVP_DigestInit_ex(ctx_->ctx, EVP_md5(), nullptr) != 1)
+        throw std::runtime_error("OpenSSL: cannot initialise md5");
+}
+Md5::~Md5() {
+    if (ctx_ && ctx_->ctx) EVP_MD_CTX_free(ctx_->ctx);
+}
+Md5::Md5(Md5&&) noexcept = default;
+Md5& Md5::operator=(Md5&&) noexcept = default;
+
+void Md5::update(const void* data, size_t size) {
+    if (size) EVP_DigestUpdate(ctx_->ctx, data, size);
+}
+
+std::string Md5::hex() {
+    unsigned char out[EVP_MAX_MD_SIZE];
+    unsigned int n = 0;
+    EVP_DigestFinal_ex(ctx_->ctx, out, &n);
+    static const char* digits = "0123456789abcdef";
+    std::string s;
+    for (unsigned i = 0; i < n; ++i) {
+        s += digits[out[i] >> 4];
+        s += digits[out[i] & 15];
+    }
+    return s;
+}
+
+namespace {
+
+uint32_t u32(const uint8_t* p) {
+    uint32_t v;
+    std::memcpy(&v, p, 4);
+    return v;
+}
+uint16_t u16(const uint8_t* p) {
+    uint16_t v;
+    std::memcpy(&v, p, 2);
+    return v;
+}
+
+int raw_words(LidarProfile p) {
+    switch (p) {
+        case LidarProfile::Legacy:
+            return 0;
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16:
+            return 3;
+        case LidarProfile::RNG15_RFL8_NIR8:
+            return 1;
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL:
+            return 4;
+    }
+    return 0;
+}
+
+// Bytes per value of each field in the digest (the smallest unsigned type holding its bits).
+size_t field_bytes(const std::string& f) {
+    if (f == "RANGE" || f == "RANGE2" || f.rfind("RAW32_WORD", 0) == 0) return 4;
+    if (f == "SIGNAL" || f == "SIGNAL2" || f == "NEAR_IR") return 2;
+    return 1;
+}
+
+void put(std::vector<uint8_t>& buf, uint64_t v, size_t bytes) {
+    for (size_t i = 0; i < bytes; ++i) buf.push_back(uint8_t(v >> (8 * i)));
+}
+
+template <typename T>
+std::string md5_of(const std::vector<T>& v) {
+    Md5 m;
+    m.update(v.data(), v.size() * sizeof(T));
+    return m.hex();
+}
+
+}  // namespace
+
+std::vector<std::string> packet_field_names(LidarProfile p) {
+    std::vector<std::string> f;
+    switch (p) {
+        case LidarProfile::Legacy:
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16:
+            f = {"RANGE", "SIGNAL", "REFLECTIVITY", "NEAR_IR", "FLAGS"};
+            break;
+        case LidarProfile::RNG15_RFL8_NIR8:
+            f = {"RANGE", "REFLECTIVITY", "NEAR_IR", "FLAGS"};
+            break;
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL:
+            f = {"RANGE",         "RANGE2",  "SIGNAL", "SIGNAL2", "REFLECTIVITY",
+                 "REFLECTIVITY2", "NEAR_IR", "FLAGS",  "FLAGS2"};
+            break;
+    }
+    for (int i = 1; i <= raw_words(p); ++i) f.push_back("RAW32_WORD" + std::to_string(i));
+    return f;
+}
+
+std::vector<std::string> scan_field_names(LidarProfile p) {
+    switch (p) {
+        case LidarProfile::Legacy:
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16:
+            return {"RANGE", "SIGNAL", "REFLECTIVITY", "NEAR_IR"};
+        case LidarProfile::RNG15_RFL8_NIR8:
+            return {"RANGE", "REFLECTIVITY", "NEAR_IR"};
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL:
+            return {"RANGE",        "RANGE2",        "SIGNAL", "SIGNAL2",
+                    "REFLECTIVITY", "REFLECTIVITY2", "NEAR_IR"};
+    }
+    return {};
+}
+
+uint32_t pixel_field(LidarProfile p, const std::string& f, const uint8_t* px) {
+    if (f.rfind("RAW32_WORD", 0) == 0) return u32(px + 4 * (std::stoi(f.substr(10)) - 1));
+    switch (p) {
+        case LidarProfile::Legacy:
+            if (f == "RANGE") return u32(px) & 0x000fffff;
+            if (f == "FLAGS") return px[3] >> 4;
+            if (f == "REFLECTIVITY") return px[4];
+            if (f == "SIGNAL") return u16(px + 6);
+            if (f == "NEAR_IR") return u16(px + 8);
+            break;
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16:
+            if (f == "RANGE") return u32(px) & 0x0007ffff;
+            if (f == "FLAGS") return px[2] >> 3;
+            if (f == "REFLECTIVITY") return px[4];
+            if (f == "SIGNAL") return u16(px + 6);
+            if (f == "NEAR_IR") return u16(px + 8);
+            break;
+        case LidarProfile::RNG15_RFL8_NIR8:
+            if (f == "RANGE") return uint32_t(u16(px) & 0x7fff) << 3;
+            if (f == "FLAGS") return px[1] >> 7;
+            if (f == "REFLECTIVITY") return px[2];
+            if (f == "NEAR_IR") return uint32_t(px[3]) << 4;
+            break;
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL:
+            if (f == "RANGE") return u32(px) & 0x0007ffff;
+            if (f == "FLAGS") return px[2] >> 3;
+            if (f == "REFLECTIVITY") return px[3];
+            if (f == "RANGE2") return u32(px + 4) & 0x0007ffff;
+            if (f == "FLAGS2") return px[6] >> 3;
+            if (f == "REFLECTIVITY2") return px[7];
+            if (f == "SIGNAL") return u16(px + 8);
+            if (f == "SIGNAL2") return u16(px + 10);
+            if (f == "NEAR_IR") return u16(px + 12);
+            break;
+    }
+    return 0;
+}
+
+DigestBuilder::DigestBuilder(const PacketFormat& pf)
+    : pf_(pf), fields_(packet_field_names(pf.profile)), col_md5_(5), field_md5_(fields_.size()) {}
+
+void DigestBuilder::add_packet(const uint8_t* packet) {
+    const int ncols = pf_.columns_per_packet, h = pf_.pixels_per_column;
+    std::vector<uint8_t> buf;
+    buf.reserve(size_t(ncols) * h * 4);
+    // Column headers: TIMESTAMP u64, ENCODER_COUNT u32, MEASUREMENT_ID u16, STATUS u32, FRAME_ID
+    // u16.
+    const size_t sizes[5] = {8, 4, 2, 4, 2};
+    for (int k = 0; k < 5; ++k) {
+        buf.clear();
+        for (int i = 0; i < ncols; ++i) {
+            const uint8_t* col = nth_col(pf_, i, packet);
+            const uint64_t v = k == 0   ? col_timestamp(pf_, col)
+                               : k == 1 ? col_encoder(pf_, col)
+                               : k == 2 ? col_measurement_id(pf_, col)
+                               : k == 3 ? col_status(pf_, col)
+                                        : col_frame_id(pf_, col);
+            put(buf, v, sizes[k]);
+        }
+        col_md5_[k].update(buf.data(), buf.size());
+    }
+    // Fields: an (H, columns_per_packet) array, [pixel][column].
+    for (size_t f = 0; f < fields_.size(); ++f) {
+        buf.clear();
+        const size_t bytes = field_bytes(fields_[f]);
+        for (int px = 0; px < h; ++px)
+            for (int i = 0; i < ncols; ++i) {
+                const uint8_t* p = nth_col(pf_, i, packet) + pf_.col_header_size +
+                                   size_t(px) * pf_.channel_data_size;
+                put(buf, pixel_field(pf_.profile, fields_[f], p), bytes);
+            }
+        field_md5_[f].update(buf.data(), buf.size());
+    }
+}
+
+void DigestBuilder::add_scan(const LidarScan& s) {
+    nlohmann::ordered_json j;
+    j["FRAME_ID"] = std::to_string(s.frame_id);
+    j["TIMESTAMP"] = md5_of(s.timestamp);
+    j["STATUS"] = md5_of(std::vector<uint64_t>(s.status.begin(), s.status.end()));
+    j["MEASUREMENT_ID"] = md5_of(s.measurement_id);
+    j["ENCODER_COUNT"] = md5_of(s.encoder_count);
+    for (const std::string& f : scan_field_names(pf_.profile)) {
+        if (f == "RANGE") j[f] = md5_of(s.range);
+        if (f == "RANGE2") j[f] = md5_of(s.range2);
+        if (f == "SIGNAL") j[f] = md5_of(s.signal);
+        if (f == "SIGNAL2") j[f] = md5_of(s.signal2);
+        if (f == "REFLECTIVITY") j[f] = md5_of(s.reflectivity);
+        if (f == "REFLECTIVITY2") j[f] = md5_of(s.reflectivity2);
+        if (f == "NEAR_IR") j[f] = md5_of(s.near_ir);
+    }
+    scans_.push_back(std::move(j));
+}
+
+nlohmann::ordered_json DigestBuilder::json() {
+    nlohmann::ordered_json ph;
+    const char* cols[5] = {"TIMESTAMP", "ENCODER_COUNT", "MEASUREMENT_ID", "STATUS", "FRAME_ID"};
+    for (int k = 0; k < 5; ++k) ph[cols[k]] = col_md5_[k].hex();
+    for (size_t f = 0; f < fields_.size(); ++f) ph[fields_[f]] = field_md5_[f].hex();
+    nlohmann::ordered_json out;
+    out["packet_hash"] = std::move(ph);
+    out["scans"] = scans_;
+    return out;
+}
+
+}  // namespace persontrack::ouster

@@ -1,0 +1,359 @@
+// Scan batching: packets -> LidarScan by frame_id, decoding straight from packet bytes into the
+// structure-of-arrays image; no allocation per packet.
+#include "persontrack/ouster/scan_batcher.h"
+
+#include <algorithm>
+#include <cstring>
+
+namespace persontrack::ouster {
+
+namespace {
+
+inline uint32_t load32(const uint8_t* p) {
+    uint32_t v;
+    std::memcpy(&v, p, 4);
+    return v;
+}
+inline uint16_t load16(const uint8_t* p) {
+    uint16_t v;
+    std::memcpy(&v, p, 2);
+    return v;
+}
+
+// Pointers to one image row, offset to the first column being written.
+struct Row {
+    uint32_t* range;
+    uint32_t* range2;
+    uint16_t* signal;
+    uint16_t* signal2;
+    uint8_t* refl;
+    uint8_t* refl2;
+    uint16_t* nir;
+    uint8_t* flags;
+    uint8_t* flags2;
+};
+
+Row row_at(LidarScan& s, size_t i) {
+    const bool dual = !s.range2.empty();
+    return {s.range.data() + i,
+            dual ? s.range2.data() + i : nullptr,
+            s.signal.data() + i,
+            dual ? s.signal2.data() + i : nullptr,
+            s.reflectivity.data() + i,
+            dual ? s.reflectivity2.data() + i : nullptr,
+            s.near_ir.data() + i,
+            s.flags.data() + i,
+            dual ? s.flags2.data() + i : nullptr};
+}
+
+// One pixel's channel block -> element x of row r (bit layouts per ouster_client parsing.cpp,
+// checked against the SDK digests).
+template <LidarProfile P>
+inline void decode_px(const uint8_t* p, const Row& r, int x) {
+    if constexpr (P == LidarProfile::Legacy) {
+        r.range[x] = load32(p) & 0x000fffffu;
+        r.flags[x] = p[3] >> 4;
+        r.refl[x] = p[4];  // FW 1.x sent a u16 here; the SDK keeps its low byte
+        r.signal[x] = load16(p + 6);
+        r.nir[x] = load16(p + 8);
+    } else if constexpr (P == LidarProfile::RNG19_RFL8_SIG16_NIR16) {
+        r.range[x] = load32(p) & 0x0007ffffu;
+        r.flags[x] = p[2] >> 3;
+        r.refl[x] = p[4];
+        r.signal[x] = load16(p + 6);
+        r.nir[x] = load16(p + 8);
+    } else if constexpr (P == LidarProfile::RNG15_RFL8_NIR8) {
+        r.range[x] = uint32_t(load16(p) & 0x7fffu) << 3;  // 8 mm units
+        r.flags[x] = p[1] >> 7;
+        r.refl[x] = p[2];
+        r.signal[x] = 0;
+        r.nir[x] = uint16_t(p[3]) << 4;
+    } else {
+        r.range[x] = load32(p) & 0x0007ffffu;
+        r.flags[x] = p[2] >> 3;
+        r.refl[x] = p[3];
+        r.range2[x] = load32(p + 4) & 0x0007ffffu;
+        r.flags2[x] = p[6] >> 3;
+        r.refl2[x] = p[7];
+        r.signal[x] = load16(p + 8);
+        r.signal2[x] = load16(p + 10);
+        r.nir[x] = load16(p + 12);
+    }
+}
+
+// All columns of a packet valid and consecutive: decode row by row so writes are contiguous.
+template <LidarProfile P>
+void decode_block(const PacketFormat& pf, const uint8_t* first_col, LidarScan& s, int m0) {
+    const int ncols = pf.columns_per_packet;
+    const size_t col_size = pf.col_size, ch = pf.channel_data_size;
+    const uint8_t* base = first_col + pf.col_header_size;
+    for (int px = 0; px < pf.pixels_per_column; ++px) {
+        const Row r = row_at(s, size_t(px) * s.w + m0);
+        const uint8_t* p = base + px * ch;
+        for (int x = 0; x < ncols; ++x) decode_px<P>(p + x * col_size, r, x);
+    }
+}
+
+template <LidarProfile P>
+void decode_column(const PacketFormat& pf, const uint8_t* col, LidarScan& s, int m) {
+    const uint8_t* p = col + pf.col_header_size;
+    for (int px = 0; px < pf.pixels_per_column; ++px)
+        decode_px<P>(p + px * pf.channel_data_size, row_at(s, size_t(px) * s.w + m), 0);
+}
+
+using BlockFn = void (*)(const PacketFormat&, const uint8_t*, LidarScan&, int);
+BlockFn block_fn(LidarProfile p) {
+    switch (p) {
+        case LidarProfile::Legacy:
+            return decode_block<LidarProfile::Legacy>;
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16:
+            return decode_block<LidarProfile::RNG19_RFL8_SIG16_NIR16>;
+        case LidarProfile::RNG15_RFL8_NIR8:
+            return decode_block<LidarProfile::RNG15_RFL8_NIR8>;
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL:
+            return decode_block<LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL>;
+    }
+    return decode_block<LidarProfile::Legacy>;
+}
+BlockFn column_fn(LidarProfile p) {
+    switch (p) {
+        case LidarProfile::Legacy:
+            return decode_column<LidarProfile::Legacy>;
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16:
+            return decode_column<LidarProfile::RNG19_RFL8_SIG16_NIR16>;
+        case LidarProfile::RNG15_RFL8_NIR8:
+            return decode_column<LidarProfile::RNG15_RFL8_NIR8>;
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL:
+            return decode_column<LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL>;
+    }
+    return decode_column<LidarProfile::Legacy>;
+}
+
+template <typename T>
+void zero_column(std::vector<T>& v, int w, int h, int c) {
+    if (v.empty()) return;
+    for (int r = 0; r < h; ++r) v[size_t(r) * w + c] = 0;
+}
+
+}  // namespace
+
+std::string size_mismatch_message(const BatcherCounters& c, const PacketFormat& pf) {
+    if (c.wrong_size == 0) return {};
+    std::string msg = std::to_string(c.wrong_size) + " packet" + (c.wrong_size == 1 ? "" : "s") +
+                      " had " + std::to_string(c.last_wrong_size) +
+                      " bytes but the metadata expects " + std::to_string(pf.lidar_packet_size) +
+                      ": does udp_profile_lidar match the capture?";
+    LidarProfile fits{};
+    if (profile_for_packet_size(c.last_wrong_size, pf.pixels_per_column, pf.columns_per_packet,
+                                fits))
+        msg += std::string(" (") + std::to_string(c.last_wrong_size) + " bytes fits " +
+               to_string(fits) + ")";
+    return msg;
+}
+
+ScanBatcher::ScanBatcher(const SensorInfo& info) : pf_(make_packet_format(info)) {
+    for (Slot& s : slot_)
+        s.scan = LidarScan(pf_.columns_per_frame, pf_.pixels_per_column, pf_.dual);
+}
+
+void ScanBatcher::start(Slot& slot, uint16_t frame_id, const LidarPacketHeader& hdr) {
+    LidarScan& s = slot.scan;
+    const int w = pf_.columns_per_frame, h = pf_.pixels_per_column;
+    const size_t n = size_t(w) * h;
+    // The scan may be the caller's previous buffer (swapped out); reshape only when needed.
+    if (s.w != w || s.h != h || s.range.size() != n || s.timestamp.size() != size_t(w) ||
+        (pf_.dual != !s.range2.empty()) || (pf_.dual && s.flags2.size() != n))
+        s = LidarScan(w, h, pf_.dual);
+    slot.state.assign(size_t(w), 0);
+    slot.received = 0;
+    slot.packets_seen = 0;
+    slot.active = true;
+    s.frame_id = frame_id;
+    s.init_id = hdr.init_id;
+    s.prod_sn = hdr.prod_sn;
+    s.packets = 0;
+    s.valid_columns = 0;
+}
+
+void ScanBatcher::write_packet(Slot& slot, const uint8_t* packet) {
+    LidarScan& s = slot.scan;
+    const int w = pf_.columns_per_frame, ncols = pf_.columns_per_packet;
+    const uint8_t* col0 = nth_col(pf_, 0, packet);
+    const int m0 = col_measurement_id(pf_, col0);
+    const LidarPacketHeader hdr = read_packet_header(pf_, packet);
+    s.countdown_thermal_shutdown = hdr.countdown_thermal_shutdown;
+    s.countdown_shot_limiting = hdr.countdown_shot_limiting;
+    s.thermal_shutdown = hdr.thermal_shutdown;
+    s.shot_limiting = hdr.shot_limiting;
+    ++s.packets;
+    ++slot.packets_seen;
+
+    bool block = m0 + ncols <= w;
+    for (int i = 0; i < ncols; ++i) {
+        const uint8_t* col = col0 + size_t(i) * pf_.col_size;
+        const int m = col_measurement_id(pf_, col);
+        const uint32_t status = col_status(pf_, col);
+        if (m >= w) {
+            ++counters_.bad_measurement_id;
+            block = false;
+            continue;
+        }
+        if (m != m0 + i) block = false;
+        uint8_t& st = slot.state[m];
+        if (!(status & 1u)) {
+            ++counters_.invalid_columns;
+            block = false;
+            if (st == 0) {
+                st = 1;
+                ++slot.received;
+            }
+            continue;
+        }
+        if (st != 2) {
+            if (st == 0) ++slot.received;
+            st = 2;
+            ++s.valid_columns;
+        }
+        s.timestamp[m] = col_timestamp(pf_, col);
+        s.measurement_id[m] = uint16_t(m);
+        s.status[m] = status;
+        s.encoder_count[m] = col_encoder(pf_, col);
+    }
+    if (block) {
+        block_fn(pf_.profile)(pf_, col0, s, m0);
+        return;
+    }
+    const BlockFn one = column_fn(pf_.profile);
+    for (int i = 0; i < ncols; ++i) {
+        const uint8_t* col = col0 + size_t(i) * pf_.col_size;
+        const int m = col_measurement_id(pf_, col);
+        if (m < w && (col_status(pf_, col) & 1u)) one(pf_, col, s, m);
+    }
+}
+
+void ScanBatcher::emit(LidarScan& out) {
+    Slot& slot = slot_[0];
+    LidarScan& s = slot.scan;
+    const int w = s.w, h = s.h;
+    for (int c = 0; c < w; ++c) {
+        if (slot.state[c] == 2) continue;
+        // Zero-fill what was lost or invalid, as the SDK's batcher leaves it.
+        zero_column(s.range, w, h, c);
+        zero_column(s.range2, w, h, c);
+        zero_column(s.signal, w, h, c);
+        zero_column(s.signal2, w, h, c);
+        zero_column(s.reflectivity, w, h, c);
+        zero_column(s.reflectivity2, w, h, c);
+        zero_column(s.near_ir, w, h, c);
+        zero_column(s.flags, w, h, c);
+        zero_column(s.flags2, w, h, c);
+        s.timestamp[c] = 0;
+        s.measurement_id[c] = 0;
+        s.status[c] = 0;
+        s.encoder_count[c] = 0;
+    }
+    const int lost = w - slot.received;
+    counters_.lost_columns += uint64_t(lost);
+    if (lost > 0)
+        ++counters_.incomplete_scans;
+    else
+        ++counters_.complete_scans;
+    last_emitted_frame_ = s.frame_id;
+    emitted_any_ = true;
+    std::swap(out, s);
+    slot.active = false;
+    std::swap(slot_[0], slot_[1]);
+}
+
+void ScanBatcher::discard(Slot& slot) {
+    if (!slot.active) return;
+    ++counters_.discarded_scans;
+    slot.active = false;
+}
+
+bool ScanBatcher::add(const uint8_t* packet, size_t size, LidarScan& out) {
+    if (packet == nullptr || size != pf_.lidar_packet_size || pf_.columns_per_frame <= 0) {
+        ++counters_.wrong_size;
+        counters_.last_wrong_size = size;
+        return false;
+    }
+    if (pf_.profile != LidarProfile::Legacy) {
+        // FW 3.x ends packets with a CRC64, FW 2.x with filler: verify once one CRC matched.
+        if (packet_crc_ok(pf_, packet, size)) {
+            ++counters_.crc_ok;
+            check_crc_ = true;
+        } else if (check_crc_) {
+            ++counters_.bad_crc;
+            return false;
+        }
+    }
+    const LidarPacketHeader hdr = read_packet_header(pf_, packet);
+    const uint16_t frame = pf_.profile == LidarProfile::Legacy
+                               ? col_frame_id(pf_, nth_col(pf_, 0, packet))
+                               : hdr.frame_id;
+    if (seen_packet_ && hdr.init_id != init_id_) {
+        // The sensor restarted: frame ids start over, so nothing open can be finished.
+        ++counters_.init_id_changes;
+        discard(slot_[0]);
+        discard(slot_[1]);
+        emitted_any_ = false;
+    }
+    seen_packet_ = true;
+    init_id_ = hdr.init_id;
+
+    if (!slot_[0].active) {
+        if (emitted_any_ && int16_t(uint16_t(frame - last_emitted_frame_)) <= 0) {
+            ++counters_.late_packets;
+            return false;
+        }
+        start(slot_[0], frame, hdr);
+    }
+    bool emitted = false;
+    int d = int16_t(uint16_t(frame - slot_[0].scan.frame_id));
+    if (d < 0) {
+        ++counters_.late_packets;
+        return false;
+    }
+    if (d >= 2) {
+        // A packet two frames ahead: the open scan can get nothing more.
+        emit(out);
+        emitted = true;
+        if (slot_[0].active && int16_t(uint16_t(frame - slot_[0].scan.frame_id)) >= 2)
+            discard(slot_[0]);
+        if (!slot_[0].active) start(slot_[0], frame, hdr);
+        d = int16_t(uint16_t(frame - slot_[0].scan.frame_id));
+    }
+    ++counters_.packets;
+    if (d == 0) {
+        write_packet(slot_[0], packet);
+        if (!emitted && slot_[0].received == pf_.columns_per_frame) {
+            emit(out);
+            emitted = true;
+        }
+        return emitted;
+    }
+    // d == 1: the following frame.
+    if (!slot_[1].active) start(slot_[1], frame, hdr);
+    write_packet(slot_[1], packet);
+    if (!emitted && slot_[1].packets_seen >= kReorderPackets) {
+        emit(out);
+        emitted = true;
+    }
+    return emitted;
+}
+
+bool ScanBatcher::flush(LidarScan& out) {
+    Slot& s = slot_[0];
+    if (!s.active) return false;
+    const bool last = !slot_[1].active;
+    if (last && s.state[size_t(pf_.columns_per_frame) - 1] == 0) {
+        // The capture stopped inside this scan: not a loss, and not a scan worth emitting.
+        ++counters_.unfinished_at_end;
+        s.active = false;
+        return false;
+    }
+    emit(out);
+    return true;
+}
+
+}  // namespace persontrack::ouster
