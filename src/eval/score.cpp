@@ -53,9 +53,7 @@ double ratio(double num, double den, double if_empty) { return den > 0 ? num / d
 
 }  // namespace
 
-double Metrics::accuracy() const {
-    return ratio(double(tp + hidden_matches), double(gt_present), 1.0);
-}
+double Metrics::accuracy() const { return ratio(double(tp), double(tp + fp + fn), 1.0); }
 double Metrics::precision() const { return ratio(double(tp), double(tp + fp), 1.0); }
 double Metrics::recall() const { return ratio(double(tp), double(tp + fn), 1.0); }
 double Metrics::f1() const {

@@ -93,7 +93,7 @@ TEST_CASE("scorer: a miss, a track loss, an ID switch and a false track, counted
     CHECK(m.track_losses == 1);
     CHECK(m.precision() == Approx(11.0 / 12));
     CHECK(m.recall() == Approx(11.0 / 12));
-    CHECK(m.accuracy() == Approx(11.0 / 12));
+    CHECK(m.accuracy() == Approx(11.0 / 13));  // TP / (TP + FP + FN), as the thesis's tables
     CHECK(m.f1() == Approx(11.0 / 12));
     CHECK(m.mota() == Approx(1.0 - 3.0 / 12));            // (FN + FP + IDSW) / GT
     CHECK(m.motp() == Approx((6 * 0.1 + 5 * 0.2) / 11));  // mean matched distance
@@ -148,7 +148,7 @@ TEST_CASE("scorer: the assignment maximises matches rather than taking the neare
     CHECK(m.fn == 0);
 }
 
-TEST_CASE("scorer: hidden persons are neither missed nor false, and count in accuracy") {
+TEST_CASE("scorer: hidden persons are neither missed nor false") {
     // Frame 1: person visible and tracked. Frame 2: only 5 points (< 20): the track that stays
     // on it is a hidden match, not a false positive; and no track there would not be a miss.
     // Frame 3: visible flag false, no track: nothing counted against recall.
@@ -165,7 +165,7 @@ TEST_CASE("scorer: hidden persons are neither missed nor false, and count in acc
     CHECK(m.fn == 0);
     CHECK(m.track_losses == 0);
     CHECK(m.recall() == 1.0);
-    CHECK(m.accuracy() == Approx(2.0 / 3));  // the thesis's TP/GT over frames in range
+    CHECK(m.accuracy() == 1.0);
 }
 
 TEST_CASE("scorer: tracks on a mover are false tracks; tentative tracks are not scored") {
