@@ -34,8 +34,9 @@ sensor:
 pipeline:
   # "default" (best measured on the scenario suite) or "paper" (the method as written).
   preset: default
-  # Seconds between scans. When absent it is taken from the sensor's lidar_mode (10/20 Hz).
-  frame_period_s: 0.1
+  # Seconds between scans (default 0.1). Leave it unset: it is then taken from the sensor's
+  # lidar_mode (0.1 at 10 Hz, 0.05 at 20 Hz).
+  # frame_period_s: 0.1
   # Also report tentative (not yet confirmed) tracks in a "tentative" array.
   report_tentative: false
   voxel:

@@ -2,6 +2,7 @@
 #include <boost/asio/ip/address.hpp>
 
 #include "config_keys.h"
+#include "persontrack/output/endpoint.h"
 
 namespace persontrack::daemon::detail {
 namespace {
@@ -38,7 +39,7 @@ Setter endpoint_key(std::string& (*get)(DaemonConfig&), bool allow_empty) {
         const std::string v = read_string(n, p);
         std::string host;
         int port = 0;
-        if (!(v.empty() && allow_empty) && !split_host_port(v, host, port))
+        if (!(v.empty() && allow_empty) && !output::split_host_port(v, host, port))
             p.fail("expected HOST:PORT (e.g. 127.0.0.1:7600 or [::1]:7600), got '" + v + "'");
         get(c) = v;
     };
@@ -87,7 +88,7 @@ std::vector<Key> daemon_keys() {
              for (const auto& d : list) {
                  std::string host;
                  int port = 0;
-                 if (!split_host_port(d, host, port) || port == 0)
+                 if (!output::split_host_port(d, host, port) || port == 0)
                      p.fail("expected HOST:PORT entries, got '" + d + "'");
              }
              c.output.udp.destinations = std::move(list);

@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "persontrack/daemon/config.h"
+#include "persontrack/output/endpoint.h"
 #include "support/paths.h"
 
 using persontrack::daemon::ConfigError;
@@ -121,11 +122,11 @@ TEST_CASE("the shipped config/persontrack.yaml loads and equals the defaults", "
 TEST_CASE("host:port splitting", "[config]") {
     std::string h;
     int p = 0;
-    CHECK(persontrack::daemon::split_host_port("127.0.0.1:7600", h, p));
+    CHECK(persontrack::output::split_host_port("127.0.0.1:7600", h, p));
     CHECK((h == "127.0.0.1" && p == 7600));
-    CHECK(persontrack::daemon::split_host_port("[::1]:9", h, p));
+    CHECK(persontrack::output::split_host_port("[::1]:9", h, p));
     CHECK((h == "::1" && p == 9));
-    CHECK_FALSE(persontrack::daemon::split_host_port("::1:9", h, p));
-    CHECK_FALSE(persontrack::daemon::split_host_port("host:99999", h, p));
-    CHECK_FALSE(persontrack::daemon::split_host_port("host", h, p));
+    CHECK_FALSE(persontrack::output::split_host_port("::1:9", h, p));
+    CHECK_FALSE(persontrack::output::split_host_port("host:99999", h, p));
+    CHECK_FALSE(persontrack::output::split_host_port("host", h, p));
 }

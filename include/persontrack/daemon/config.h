@@ -86,7 +86,4 @@ DaemonConfig parse_config(const std::string& yaml_text, const std::string& sourc
 // Checks what needs the file system (metadata file present when no sensor host). Throws.
 void check_environment(const DaemonConfig& config);
 
-// "host:port" / "[v6]:port" split; false when malformed.
-bool split_host_port(const std::string& text, std::string& host, int& port);
-
 }  // namespace persontrack::daemon

@@ -1,0 +1,144 @@
+// UDP publisher (datagram size limit, splitting) and the rotating JSONL file sink.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/time.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "persontrack/output/file_sink.h"
+#include "persontrack/output/udp_publisher.h"
+#include "support/paths.h"
+
+using namespace persontrack;
+
+namespace {
+
+perception::FrameResult frame_with_tracks(int n) {
+    perception::FrameResult r;
+    r.frame_id = 638;
+    r.sensor_time_ns = 123456789012345ull;
+    for (int i = 0; i < n; ++i) {
+        perception::TrackOutput t;
+        t.id = static_cast<uint32_t>(i + 1);
+        t.state = perception::TrackState::Confirmed;
+        t.x = 1.0f + i;
+        t.y = -2.5f;
+        t.z = 0.9f;
+        t.width = 0.5f;
+        t.length = 0.4f;
+        t.height = 1.75f;
+        t.points = 400 + i;
+        r.tracks.push_back(t);
+    }
+    return r;
+}
+
+struct UdpSink {
+    int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+    uint16_t port = 0;
+    UdpSink() {
+        sockaddr_in a{};
+        a.sin_family = AF_INET;
+        a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+        ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+        socklen_t len = sizeof a;
+        ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+        port = ntohs(a.sin_port);
+        timeval tv{1, 0};
+        ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    }
+    ~UdpSink() { ::close(fd); }
+    bool recv(std::string& out) {
+        char buf[65536];
+        const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+        if (n < 0) return false;
+        out.assign(buf, static_cast<size_t>(n));
+        return true;
+    }
+};
+
+}  // namespace
+
+TEST_CASE("a small frame is one datagram, one JSON line", "[udp]") {
+    UdpSink sink;
+    output::UdpPublisher pub({{"127.0.0.1:" + std::to_string(sink.port)}, 1472, 1});
+    pub.send_frame(frame_with_tracks(2), 1797062400000000000ull, 3.1);
+    std::string d;
+    REQUIRE(sink.recv(d));
+    REQUIRE(d.back() == '\n');
+    const auto j = nlohmann::json::parse(d);
+    CHECK(j["class"] == "TRACKS");
+    CHECK(j["tracks"].size() == 2);
+    CHECK_FALSE(j.contains("part"));
+}
+
+TEST_CASE("a frame with many tracks is split into datagrams of at most 1472 bytes", "[udp]") {
+    // Proves the size limit and that the parts together carry every track exactly once.
+    UdpSink sink;
+    output::UdpPublisher pub({{"127.0.0.1:" + std::to_string(sink.port)}, 1472, 1});
+    pub.send_frame(frame_with_tracks(40), 1797062400000000000ull, 3.1);
+    std::vector<uint32_t> ids;
+    int parts = -1, seen = 0;
+    std::string d;
+    while ((parts < 0 || seen < parts) && sink.recv(d)) {
+        CHECK(d.size() <= 1472);
+        const auto j = nlohmann::json::parse(d);
+        CHECK(j.begin().key() == "class");
+        CHECK(j["frame_id"] == 638);
+        CHECK(j["part"] == seen + 1);
+        parts = j["parts"];
+        for (const auto& t : j["tracks"]) ids.push_back(t["id"]);
+        ++seen;
+    }
+    CHECK(parts > 1);
+    CHECK(seen == parts);
+    REQUIRE(ids.size() == 40);
+    for (uint32_t i = 0; i < 40; ++i) CHECK(ids[i] == i + 1);
+    CHECK(pub.counters().split_frames == 1);
+}
+
+TEST_CASE("bad UDP destinations are refused with the destination named", "[udp]") {
+    CHECK_THROWS_WITH(output::UdpPublisher({{"nowhere:99"}, 1472, 1}),
+                      "udp destination nowhere:99: not an IP address");
+}
+
+TEST_CASE("the file sink appends lines and rotates by size", "[file]") {
+    // Proves rotation keeps every line, no file exceeds max_bytes, and only `keep` old files stay.
+    const auto dir = pt_test::scratch_dir("file-sink");
+    const auto path = (dir / "t.jsonl").string();
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    {
+        output::FileSink sink({path, 1000, 2});
+        for (int i = 0; i < 50; ++i)
+            REQUIRE(sink.write("{\"n\":" + std::to_string(i) + ",\"pad\":\"" +
+                               std::string(80, 'z') + "\"}"));
+        sink.flush();
+        CHECK(sink.rotations() > 2);
+    }
+    CHECK(std::filesystem::exists(path + ".1"));
+    CHECK(std::filesystem::exists(path + ".2"));
+    CHECK_FALSE(std::filesystem::exists(path + ".3"));
+    int last = -1;
+    for (const auto& p : {path + ".2", path + ".1", path}) {
+        CHECK(std::filesystem::file_size(p) <= 1000);
+        std::ifstream in(p);
+        std::string line;
+        while (std::getline(in, line)) {
+            const int n = nlohmann::json::parse(line)["n"];
+            if (last >= 0) CHECK(n == last + 1);  // the oldest lines went with PATH.3
+            last = n;
+        }
+    }
+    CHECK(last == 49);
+}
+
+TEST_CASE("an unwritable file path is a clear error", "[file]") {
+    CHECK_THROWS_WITH(output::FileSink({"/nonexistent-dir/x.jsonl", 0, 3}),
+                      "/nonexistent-dir/x.jsonl: No such file or directory");
+}
