@@ -101,6 +101,11 @@ PcapReader::~PcapReader() {
 
 const PcapCounters& PcapReader::counters() const { return state_->counters; }
 
+std::string PcapReader::link_type() const {
+    const char* name = pcap_datalink_val_to_name(state_->linktype);
+    return name ? name : std::to_string(state_->linktype);
+}
+
 bool PcapReader::next(UdpDatagram& out) {
     State& s = *state_;
     PcapCounters& c = s.counters;

@@ -1,7 +1,17 @@
 // decode_capture: PcapReader -> port demux -> ScanBatcher -> callbacks.
 #include "persontrack/io/pcap_scans.h"
 
+#include <filesystem>
+
 namespace persontrack::io {
+
+std::string metadata_path_for(const std::string& pcap, const std::string& meta) {
+    if (!meta.empty()) return meta;
+    std::filesystem::path p(pcap);
+    p.replace_extension(".json");
+    std::error_code ec;
+    return std::filesystem::exists(p, ec) ? p.string() : std::string();
+}
 
 CaptureStats decode_capture(const std::string& path, const ouster::SensorInfo& info,
                             const CaptureCallbacks& cb, int lidar_port, int imu_port) {

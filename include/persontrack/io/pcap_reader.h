@@ -37,6 +37,7 @@ public:
     // Next complete UDP datagram; false at end of file.
     bool next(UdpDatagram& out);
     const PcapCounters& counters() const;
+    std::string link_type() const;  // libpcap's name, e.g. "EN10MB", "LINUX_SLL", "RAW"
 
 private:
     struct State;

@@ -31,6 +31,9 @@ struct CaptureCallbacks {
     std::function<bool(const ouster::LidarScan&)> on_scan;
 };
 
+// The metadata for a capture: meta when given, else X.json beside X.pcap; "" when neither exists.
+std::string metadata_path_for(const std::string& pcap_path, const std::string& meta);
+
 // Ports < 0 take the metadata's. Throws PcapError for an unreadable file.
 CaptureStats decode_capture(const std::string& pcap_path, const ouster::SensorInfo& info,
                             const CaptureCallbacks& callbacks, int lidar_port = -1,
