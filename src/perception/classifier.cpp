@@ -24,14 +24,43 @@ int shape_vote(const Object& o, const ClassifierParams& p) {
     return fits ? +1 : -1;
 }
 
-int normals_vote(const Object& o, const VoxelSet& set, const ClassifierParams& p, float* share) {
+// RMS distance of the voxel means (weighted by points) from their best-fit plane.
+float plane_rms_of(const Object& o, const VoxelSet& set) {
+    Eigen::Vector3d m(0, 0, 0);
+    double w = 0;
+    for (int vi : o.voxels) {
+        const SuperVoxel& v = set.voxels[size_t(vi)];
+        m += v.mean.cast<double>() * v.count;
+        w += v.count;
+    }
+    if (w <= 0) return 0.f;
+    m /= w;
+    Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+    for (int vi : o.voxels) {
+        const SuperVoxel& v = set.voxels[size_t(vi)];
+        const Eigen::Vector3d d = v.mean.cast<double>() - m;
+        c += d * d.transpose() * v.count;
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(c / w);
+    return float(std::sqrt(std::max(0.0, es.eigenvalues()(0))));
+}
+
+int normals_vote(const Object& o, const VoxelSet& set, const ClassifierParams& p, float* share,
+                 float* plane_rms) {
     // Axes to measure along: the sensor's x/y (paper) or the object's dominant horizontal normal.
     Eigen::Vector2f ax(1, 0), ay(0, 1);
+    double c4 = 0, s4 = 0, wsum = 0;  // 4-fold angle moments: perpendicular faces agree
     if (p.normals_rotation_invariant) {
         Eigen::Matrix2f m = Eigen::Matrix2f::Zero();
         for (int vi : o.voxels) {
             const Eigen::Vector3f& n = set.voxels[size_t(vi)].normal;
             m.noalias() += n.head<2>() * n.head<2>().transpose();
+            const float h = n.head<2>().norm();
+            if (h < 0.7f) continue;
+            const float a = 4 * std::atan2(n.y(), n.x());
+            c4 += h * std::cos(a);
+            s4 += h * std::sin(a);
+            wsum += h;
         }
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix2f> es(m);
         ax = es.eigenvectors().col(1);
@@ -48,7 +77,16 @@ int normals_vote(const Object& o, const VoxelSet& set, const ClassifierParams& p
         ++used;
     }
     const double total = sx + sy + sz;
-    const float s = (used == 0 || total <= 0) ? 0.f : float(std::max(sx, sy) / total);
+    float s = (used == 0 || total <= 0) ? 0.f : float(std::max(sx, sy) / total);
+    const float rms = plane_rms_of(o, set);
+    if (plane_rms) *plane_rms = rms;
+    // Persons seen from one side also show normals facing the sensor; a wall is also flat.
+    if (p.normals_rotation_invariant && rms > p.wall_plane_rms) s = std::min(s, p.normals_share);
+    // A box seen across a corner shows two perpendicular walls: as wall-like as one wall.
+    if (p.normals_rotation_invariant && used >= 4 && wsum > 0.7 * used) {
+        const float box = float(std::hypot(c4, s4) / wsum);
+        s = std::max(s, box * float(wsum / total));
+    }
     if (share) *share = s;
     return s > p.normals_share ? -1 : 0;
 }
@@ -72,7 +110,7 @@ void classify(std::vector<Object>& objects, const VoxelSet& set, const Classifie
     for (auto& o : objects) {
         o.votes = Votes{};
         o.votes.shape = shape_vote(o, p);
-        o.votes.normals = normals_vote(o, set, p, &o.votes.normal_share);
+        o.votes.normals = normals_vote(o, set, p, &o.votes.normal_share, &o.votes.plane_rms);
     }
     auto tally = [&](Object& o) {
         Votes& v = o.votes;

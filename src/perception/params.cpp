@@ -14,6 +14,7 @@ PipelineParams preset_params(const std::string& name) {
     // As written in the thesis: sensor-axis normal shares, ROIs take every point, no retirement,
     // last-shift prediction, greedy GNN, fixed gate, recovery leaves the centre alone.
     p.background.retire_see_through = false;
+    p.background.absorb_static_scans = 0;
     p.classifier.normals_rotation_invariant = false;
     p.classifier.min_height = 0.5f;
     p.roi_skip_background_surface = false;

@@ -40,6 +40,9 @@ struct Pipeline::State {
     std::vector<int> candidates;     // pixels handed to voxelization
     std::vector<uint8_t> candidate;  // per pixel flag for the ROI merge
     std::vector<RoiSphere> rois;     // predicted for the current scan
+    std::vector<Eigen::Vector3f> person_memory;  // person centroids seen while building the model
+    std::vector<float> prev_range;   // last scan's ranges, for the static-point counters
+    std::vector<uint8_t> static_scans;  // per pixel: scans it has been moving but unchanged
 
     explicit State(const PipelineParams& p) : params(p), tracker(p.tracker, p.frame_period_s) {}
 
@@ -48,6 +51,8 @@ struct Pipeline::State {
         background.clear();
         tracker.reset();
         rois.clear();
+        prev_range.clear();
+        static_scans.clear();
         geom = ScanGeometry{};
     }
 
@@ -62,6 +67,7 @@ struct Pipeline::State {
         segment_objects(scan, out);
         classify_objects(out, /*full_scan=*/true);
         background.clear();
+        person_memory.clear();
         add_non_person_voxels(scan, /*keep_near_tracks=*/false);
         out.timings.background_build = ms_since(t0);
         calibration_left = params.background.calibration_scans;
@@ -80,19 +86,24 @@ struct Pipeline::State {
         std::vector<char> keep_out(voxels.voxels.size(), 0);
         for (const auto& o : objects) {
             bool out_of_model = o.person;
-            if (keep_near_tracks && !out_of_model)
+            const float near = params.tracker.roi_radius_m;
+            if (keep_near_tracks && !out_of_model) {
                 for (const auto& t : tracker.tracks())
-                    if ((t.centre.head<2>() - o.centroid.head<2>()).norm() <=
-                        params.tracker.roi_radius_m)
+                    if ((t.centre.head<2>() - o.centroid.head<2>()).norm() <= near)
                         out_of_model = true;
+                // A person misclassified in one calibration scan is still a person.
+                for (const auto& c : person_memory)
+                    if ((c.head<2>() - o.centroid.head<2>()).norm() <= near) out_of_model = true;
+            }
             if (out_of_model)
                 for (int v : o.voxels) keep_out[size_t(v)] = 1;
         }
+        for (const auto& o : objects)
+            if (o.person) person_memory.push_back(o.centroid);
         std::vector<int> which;
         for (size_t i = 0; i < voxels.voxels.size(); ++i)
             if (!keep_out[i]) which.push_back(int(i));
-        background.add(scan, voxels, which);
-        background.rebuild(geom, params.background, params.voxel);
+        background.add(scan, geom, voxels, which, params.background, params.voxel);
     }
 
     // 4.2.2 (Alg. 2) with the O(1) per-pixel test, plus the predicted ROIs of 4.5.3.
@@ -111,8 +122,58 @@ struct Pipeline::State {
             candidate[p] = 1;
         }
         for (const auto& roi : rois) add_roi(scan, roi);
+        count_static(scan);
         out.moving_points = int(candidates.size());
         out.timings.background = ms_since(t0);
+    }
+
+    // Moving points that do not move: counted so they can join the model (absorb_static).
+    void count_static(const ScanPoints& scan) {
+        const size_t n = size_t(scan.w) * scan.h;
+        if (params.background.absorb_static_scans <= 0) return;
+        if (prev_range.size() != n) {
+            prev_range.assign(n, 0.f);
+            static_scans.assign(n, 0);
+        }
+        const float tol = params.background.absorb_tolerance;
+        for (size_t p = 0; p < n; ++p) {
+            const float r = scan.range_m[p];
+            if (candidate[p] && std::fabs(r - prev_range[p]) <= tol)
+                static_scans[p] = uint8_t(std::min(255, static_scans[p] + 1));
+            else
+                static_scans[p] = 0;
+            prev_range[p] = r;
+        }
+    }
+
+    // Voxels that stayed put for absorb_static_scans and belong to no person or track join
+    // the model (adaptive background: walls revealed from a start-up shadow, moved furniture).
+    void absorb_static(const ScanPoints& scan, FrameResult& out) {
+        const int need = params.background.absorb_static_scans;
+        if (need <= 0 || phase != Phase::Ready || static_scans.empty()) return;
+        const auto t0 = Clock::now();
+        std::vector<char> blocked(voxels.voxels.size(), 0);
+        for (size_t i = 0; i < objects.size(); ++i) {
+            bool block = objects[i].person || (i < object_track.size() && object_track[i] != 0);
+            for (const auto& t : tracker.tracks())
+                if ((t.centre.head<2>() - objects[i].centroid.head<2>()).norm() <=
+                    params.tracker.roi_radius_m + 0.5f * objects[i].width)
+                    block = true;
+            if (block)
+                for (int v : objects[i].voxels) blocked[size_t(v)] = 1;
+        }
+        std::vector<int> which;
+        for (size_t i = 0; i < voxels.voxels.size(); ++i) {
+            if (blocked[i]) continue;
+            const SuperVoxel& v = voxels.voxels[i];
+            bool still = true;
+            for (int k = 0; k < v.count && still; ++k)
+                still = static_scans[size_t(voxels.members[size_t(v.first + k)])] >= need;
+            if (still) which.push_back(int(i));
+        }
+        if (!which.empty())
+            background.add(scan, geom, voxels, which, params.background, params.voxel);
+        out.timings.background += ms_since(t0);
     }
 
     void add_roi(const ScanPoints& scan, const RoiSphere& roi) {
@@ -292,6 +353,7 @@ FrameResult Pipeline::process(const ScanPoints& scan) {
         if (s.phase == Phase::Calibrate) s.calibrate_background(scan, out);
     }
     s.track(scan, out);  // 4.5, predicting the ROIs of the next scan
+    s.absorb_static(scan, out);  // adaptive background: what stays put and is no person joins
 
     out.background_ready = s.phase == Phase::Ready;
     out.background_voxels = s.background.size();

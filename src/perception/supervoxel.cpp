@@ -88,9 +88,9 @@ void compute_voxel_stats(const ScanPoints& scan, const int* pixels, int n, Super
     cov *= float(inv);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> es;
     es.computeDirect(cov);
-    // Two distinct directions are needed for a plane; a line of points has no normal.
+    // Two distinct directions are needed for a plane; a (noisy) line of points has no normal.
     const Eigen::Vector3f ev = es.eigenvalues();
-    if (ev(1) <= 1e-7f) return;
+    if (ev(1) <= 1e-7f || ev(1) < 0.05f * ev(2)) return;
     v.normal = es.eigenvectors().col(0).normalized();
 }
 

@@ -24,9 +24,10 @@ public:
     void clear();
     bool empty() const { return live_ == 0; }
     int size() const { return live_; }
-    // Adds the chosen voxels of a scan; `which` indexes set.voxels. Call rebuild() afterwards.
-    void add(const ScanPoints& scan, const VoxelSet& set, const std::vector<int>& which);
-    // Recomputes the per-pixel range intervals: a pixel's ray is static where it passes within
+    // Adds the chosen voxels of a scan (`which` indexes set.voxels) and the intervals they cover.
+    void add(const ScanPoints& scan, const ScanGeometry& geom, const VoxelSet& set,
+             const std::vector<int>& which, const BackgroundParams& bp, const VoxelParams& vp);
+    // Recomputes every per-pixel range interval: a pixel's ray is static where it passes within
     // radius_factor * r of a live background voxel centre.
     void rebuild(const ScanGeometry& geom, const BackgroundParams& bp, const VoxelParams& vp);
     // True if a return at `range` on pixel p lies within 2r of some background voxel (Alg. 2).
@@ -47,6 +48,10 @@ private:
         float lo[2] = {1, 1}, hi[2] = {0, 0};  // empty intervals
     };
     void add_interval(Slot& s, float lo, float hi);
+    // Adds voxel i's intervals to the pixels of its window (only to marked ones if mark given).
+    void cover(const ScanGeometry& geom, size_t i, float rho, const std::vector<uint8_t>* mark);
+    // Recomputes the pixels around the given (retired) voxels from the live voxels near them.
+    void rebuild_around(const ScanGeometry& geom, const std::vector<size_t>& changed, float rho);
 
     std::vector<BackgroundVoxel> voxels_;
     std::vector<Slot> slots_;

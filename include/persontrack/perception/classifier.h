@@ -14,7 +14,8 @@ int shape_vote(const Object& obj, const ClassifierParams& p);
 
 // Normals (4.4.3): -1 if the mean |n_x| or |n_y| share of the object's voxel normals exceeds
 // p.normals_share (a wall), else 0. `share` receives the larger of the two shares.
-int normals_vote(const Object& obj, const VoxelSet& set, const ClassifierParams& p, float* share);
+int normals_vote(const Object& obj, const VoxelSet& set, const ClassifierParams& p, float* share,
+                 float* plane_rms = nullptr);
 
 // Shadow (4.4.4): -1 if `obj` lies in the occlusion line of `occluder` (behind it and mostly
 // inside its angular span), else 0.

@@ -35,6 +35,7 @@ struct Votes {
     int shape = 0, normals = 0, shadow = 0;
     float person_score = 0, background_score = 0;
     float normal_share = 0;  // the largest horizontal normal share seen by the normals voter
+    float plane_rms = 0;     // m, spread of the voxel means about the object's best plane
 };
 
 struct DebugVoxel {

@@ -22,6 +22,9 @@ struct BackgroundParams {
     float see_through_margin = 0.4f; // m, range beyond a voxel's own range that counts as seen-through
     float see_through_share = 0.6f;  // share of a voxel's pixels seen through in one scan
     int retire_scans = 5;          // consecutive seen-through scans before the voxel is retired
+    int absorb_static_scans = 10;  // scans a moving voxel must stay put (no track near) to join the
+                                   // model, e.g. a wall revealed from a start-up shadow; 0 = never
+    float absorb_tolerance = 0.05f;  // m, range change per scan still counted as "put"
 };
 
 struct SegmentationParams {
@@ -42,6 +45,8 @@ struct ClassifierParams {
     int min_points = 8;         // points, objects smaller than this vote background by shape
     float normals_share = 0.72f;  // mean |n_x| or |n_y| share above this votes background
     bool normals_rotation_invariant = true;  // measure the share along the object's own wall axis
+    float wall_plane_rms = 0.015f;  // m; with rotation invariance a coherent-normal object is a wall
+                                    // only if its voxel means also lie this close to one plane
     bool shadow = true;         // run the shadow voter
     float shadow_overlap = 0.5f;  // share of an object's azimuth span inside a closer object's shadow
     float shadow_margin_deg = 1.0f;  // deg widening the occluder's angular span

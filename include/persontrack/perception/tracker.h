@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 
 #include "persontrack/perception/frame_result.h"
 #include "persontrack/perception/params.h"
