@@ -1,0 +1,132 @@
+// End to end: simulated scenarios -> pcap -> replay (decoder + pipeline) -> scorer, asserting the
+// targets of issue 5 on short cuts of the suite, so a regression in any stage fails here.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <map>
+
+#include "persontrack/daemon/offline_replay.h"
+#include "persontrack/eval/metrics.h"
+#include "persontrack/perception/params.h"
+#include "persontrack/sim/scenario.h"
+#include "persontrack/sim/simulator.h"
+#include "support/paths.h"
+
+using namespace persontrack;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kFrames = 150;  // 15 s at 10 Hz: long enough that start-up is a few % of it
+
+struct Capture {
+    std::string pcap, truth, meta;
+};
+
+// Each scenario is simulated once per test run and shared by the test cases.
+const Capture& simulated(const std::string& name, int frames = kFrames) {
+    static std::map<std::string, Capture> cache;
+    const std::string key = name + "/" + std::to_string(frames);
+    auto it = cache.find(key);
+    if (it != cache.end()) return it->second;
+    const fs::path yaml = pt_test::source_dir() / "tools" / "scenarios" / (name + ".yaml");
+    INFO("scenario file " << yaml);
+    REQUIRE(fs::exists(yaml));  // a missing scenario is a failure, never a skip
+    const fs::path dir = pt_test::scratch_dir("e2e");
+    Capture c{(dir / (name + ".pcap")).string(), (dir / (name + ".truth.jsonl")).string(),
+              (dir / (name + ".json")).string()};
+    sim::Simulator simulator(sim::load_scenario(yaml.string()), 1);
+    sim::write_simulation(simulator, c.pcap, c.truth, c.meta, frames);
+    return cache.emplace(key, c).first->second;
+}
+
+struct Run {
+    eval::Metrics metrics;
+    daemon::ReplayStats stats;
+    std::string tracks;
+};
+
+Run replay_and_score(const Capture& c, const std::string& preset, double rate = 0) {
+    daemon::ReplayOptions o;
+    o.pcap_path = c.pcap;  // metadata found beside it by name
+    o.params = perception::preset_params(preset);
+    o.rate = rate;
+    o.virtual_clock = true;
+    o.zero_latency = true;
+    Run r;
+    r.stats = daemon::run_offline_replay(
+        o,
+        [&](const perception::FrameResult&, const std::string& line) { r.tracks += line + "\n"; });
+    r.metrics = eval::score(eval::read_truth(c.truth), eval::parse_tracks(r.tracks, "replay"));
+    return r;
+}
+
+// The issue-5 targets for the default preset on a scenario with persons in it.
+void check_person_targets(const eval::Metrics& m) {
+    INFO(eval::metrics_text(m));
+    REQUIRE(m.gt_visible > 0);
+    CHECK(m.frequency() == 1.0);  // full-speed replay: every frame processed
+    CHECK(m.precision() >= 0.99);
+    CHECK(m.recall() >= 0.95);
+    CHECK(m.f1() >= 0.97);
+    CHECK(m.mota() >= 0.93);
+    CHECK(m.id_switches <= 1);
+    CHECK(m.mover_false_tracks == 0);
+}
+
+}  // namespace
+
+TEST_CASE("e2e baseline: one walking person is tracked to the issue-5 targets") {
+    check_person_targets(replay_and_score(simulated("baseline"), "default").metrics);
+}
+
+TEST_CASE("e2e empty: no confirmed track in an empty room") {
+    const auto m = replay_and_score(simulated("empty"), "default").metrics;
+    INFO(eval::metrics_text(m));
+    CHECK(m.processed_frames == kFrames);
+    CHECK(m.track_ids == 0);
+    CHECK(m.scored_track_frames == 0);
+}
+
+TEST_CASE("e2e non-person: the cart never gets a confirmed track") {
+    const auto m = replay_and_score(simulated("non-person"), "default").metrics;
+    INFO(eval::metrics_text(m));
+    CHECK(m.mover_false_tracks == 0);
+    CHECK(m.mover_false_frames == 0);
+    if (m.gt_visible > 0) check_person_targets(m);  // persons walking by must still be tracked
+}
+
+TEST_CASE("e2e standing-start: a person standing still from frame 0 is tracked from the start") {
+    const auto m = replay_and_score(simulated("standing-start"), "default").metrics;
+    check_person_targets(m);
+    INFO(eval::metrics_text(m));
+    for (const auto& p : m.persons) {
+        if (p.first_visible_frame != 0) continue;  // only those present from the first scan
+        // Background model (1 + 4 calibration scans) plus 3 confirming scans: under 1 s.
+        CHECK(p.first_match_frame >= 0);
+        CHECK(p.first_match_frame <= 10);
+    }
+}
+
+TEST_CASE("e2e replay is deterministic for a given capture and config") {
+    const Capture& c = simulated("baseline");
+    const Run a = replay_and_score(c, "paper");
+    const Run b = replay_and_score(c, "paper");
+    CHECK(a.stats.processed == a.stats.scans);
+    REQUIRE(!a.tracks.empty());
+    CHECK(a.tracks == b.tracks);  // byte for byte, latency fixed at 0
+}
+
+TEST_CASE("e2e paced replay skips the frames a busy worker could not take") {
+    // At a million times real time scans arrive every ~0.1 us, far faster than any pipeline:
+    // the newest-wins rule must skip most, still process the first and the last, and the
+    // scorer's frequency must equal processed / total.
+    const Capture& c = simulated("baseline");
+    const Run r = replay_and_score(c, "default", 1e6);
+    INFO("processed " << r.stats.processed << ", skipped " << r.stats.skipped);
+    CHECK(r.stats.scans == uint64_t(kFrames));
+    CHECK(r.stats.processed + r.stats.skipped == r.stats.scans);
+    CHECK(r.stats.skipped > 0);
+    CHECK(r.stats.processed >= 2);
+    CHECK(r.metrics.processed_frames == int64_t(r.stats.processed));
+    CHECK(r.metrics.frequency() == Approx(double(r.stats.processed) / kFrames));
+}
