@@ -1,0 +1,216 @@
+// Track handler (4.5): confirmation, deletion, recover by distance, gate scaling, ids, options.
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include "persontrack/perception/assignment.h"
+#include "persontrack/perception/tracker.h"
+
+using namespace persontrack::perception;
+
+namespace {
+
+Object person_at(float x, float y, bool person = true) {
+    Object o;
+    o.centroid = Eigen::Vector3f(x, y, -0.3f);
+    o.points = 200;
+    o.width = 0.5f;
+    o.length = 0.3f;
+    o.height = 1.6f;
+    o.person = person;
+    o.votes.shape = person ? 1 : -1;
+    return o;
+}
+
+std::vector<TrackOutput> confirmed(const Tracker& t) {
+    std::vector<TrackOutput> out;
+    t.outputs(out, nullptr);
+    return out;
+}
+
+const Tracker::OcclusionQuery kNothingHidden = [](const Eigen::Vector3f&) { return false; };
+
+}  // namespace
+
+TEST_CASE("a track is confirmed after 3 consecutive person classifications", "[perception][tracker]") {
+    // Scans 1 and 2 leave it tentative (reported only on request); scan 3 confirms it.
+    Tracker tr(TrackerParams{}, 0.1f);
+    for (int i = 0; i < 2; ++i) {
+        tr.update({person_at(3.f + 0.1f * i, 0.f)}, kNothingHidden);
+        CHECK(confirmed(tr).empty());
+        std::vector<TrackOutput> rep, tent;
+        tr.outputs(rep, &tent);
+        CHECK(tent.size() == 1);
+    }
+    tr.update({person_at(3.2f, 0.f)}, kNothingHidden);
+    const auto c = confirmed(tr);
+    REQUIRE(c.size() == 1);
+    CHECK(c[0].state == TrackState::Confirmed);
+    CHECK(c[0].x == Approx(3.2f));
+    CHECK(c[0].vx == Approx(1.0f).margin(0.01));  // 0.1 m per 0.1 s scan
+}
+
+TEST_CASE("a broken streak discards the tentative track", "[perception][tracker]") {
+    // Person, nothing, person: with window = threshold = 3 the track can no longer confirm.
+    Tracker tr(TrackerParams{}, 0.1f);
+    tr.update({person_at(3.f, 0.f)}, kNothingHidden);
+    tr.update({}, kNothingHidden);
+    CHECK(tr.tracks().empty());
+    // A looser window (3 of 5) tolerates the gap.
+    TrackerParams loose;
+    loose.confirm_window = 5;
+    Tracker tl(loose, 0.1f);
+    tl.update({person_at(3.f, 0.f)}, kNothingHidden);
+    tl.update({}, kNothingHidden);
+    tl.update({person_at(3.f, 0.f)}, kNothingHidden);
+    tl.update({person_at(3.f, 0.f)}, kNothingHidden);
+    CHECK(confirmed(tl).size() == 1);
+}
+
+TEST_CASE("a confirmed track is deleted after 20 missed scans", "[perception][tracker]") {
+    Tracker tr(TrackerParams{}, 0.1f);
+    for (int i = 0; i < 3; ++i) tr.update({person_at(3.f, 0.f)}, kNothingHidden);
+    REQUIRE(confirmed(tr).size() == 1);
+    for (int i = 1; i <= 19; ++i) {
+        tr.update({}, kNothingHidden);
+        REQUIRE(confirmed(tr).size() == 1);
+        CHECK(confirmed(tr)[0].missed == i);
+    }
+    tr.update({}, kNothingHidden);
+    CHECK(tr.tracks().empty());
+}
+
+TEST_CASE("recover by distance keeps a misclassified person tracked", "[perception][tracker]") {
+    // A crouching person (not classified person, but loosely person-like) inside the 0.5 m gate
+    // of the constant-velocity prediction is assigned; attempts and centre stay as written.
+    Tracker tr(TrackerParams{}, 0.1f);
+    for (int i = 0; i < 3; ++i) tr.update({person_at(3.f + 0.1f * i, 0.f)}, kNothingHidden);
+    Object crouch = person_at(3.3f, 0.f, false);
+    crouch.height = 1.0f;
+    std::vector<uint32_t> assigned;
+    tr.update({crouch}, kNothingHidden, &assigned);
+    REQUIRE(assigned.size() == 1);
+    CHECK(assigned[0] == tr.tracks()[0].id);
+    CHECK(tr.tracks()[0].missed == 0);                   // not counted as a miss
+    CHECK(tr.tracks()[0].centre.x() == Approx(3.2f));    // centre only moves on a person match
+    // A wall-like object in the gate is not recovered and the attempt counts.
+    Object wall = person_at(3.3f, 0.f, false);
+    wall.votes.normals = -1;
+    tr.update({wall}, kNothingHidden, &assigned);
+    CHECK(assigned[0] == 0);
+    CHECK(tr.tracks()[0].missed == 1);
+    // Outside the gate: no recovery.
+    tr.update({person_at(4.5f, 0.f, false)}, kNothingHidden, &assigned);
+    CHECK(assigned[0] == 0);
+    // A real person match resets the attempts.
+    tr.update({person_at(3.5f, 0.f)}, kNothingHidden, &assigned);
+    CHECK(assigned[0] == tr.tracks()[0].id);
+    CHECK(tr.tracks()[0].missed == 0);
+}
+
+TEST_CASE("the gate scales with the frame period (20 Hz halves it)", "[perception][tracker]") {
+    // 0.4 m per scan is within 0.5 m at 10 Hz but beyond 0.25 m at 20 Hz (a new track instead).
+    for (float period : {0.1f, 0.05f}) {
+        Tracker tr(TrackerParams{}, period);
+        tr.update({person_at(3.f, 0.f)}, kNothingHidden);
+        tr.update({person_at(3.4f, 0.f)}, kNothingHidden);
+        if (period == 0.1f) {
+            REQUIRE(tr.tracks().size() == 1);
+            CHECK(tr.tracks()[0].hits == 2);
+        } else {
+            // The first track's streak broke and it was discarded; the far object starts anew.
+            REQUIRE(tr.tracks().size() == 1);
+            CHECK(tr.tracks()[0].hits == 1);
+            CHECK(tr.tracks()[0].id == 2);
+        }
+        CHECK(tr.gate_for(tr.tracks()[0]) == Approx(0.5f * period / 0.1f));
+    }
+}
+
+TEST_CASE("track ids are never reused, not even after reset", "[perception][tracker]") {
+    Tracker tr(TrackerParams{}, 0.1f);
+    uint32_t last = 0;
+    for (int round = 0; round < 3; ++round) {
+        tr.update({person_at(3.f, 0.f)}, kNothingHidden);
+        REQUIRE(tr.tracks().size() == 1);
+        CHECK(tr.tracks()[0].id > last);
+        last = tr.tracks()[0].id;
+        tr.update({}, kNothingHidden);  // tentative dies
+        if (round == 1) tr.reset();
+    }
+}
+
+TEST_CASE("two crossing persons keep their ids", "[perception][tracker]") {
+    // Persons 1 m apart walking towards each other in y, passing at 0.4 m in x.
+    for (const char* assignment : {"gnn", "hungarian"}) {
+        TrackerParams p;
+        p.assignment = assignment;
+        Tracker tr(p, 0.1f);
+        for (int i = 0; i <= 20; ++i) {
+            const float y = -1.f + 0.1f * i;
+            tr.update({person_at(3.f, y), person_at(3.4f, -y)}, kNothingHidden);
+        }
+        const auto c = confirmed(tr);
+        REQUIRE(c.size() == 2);
+        const auto& a = c[0].id < c[1].id ? c[0] : c[1];
+        CHECK(a.x == Approx(3.f));
+        CHECK(a.y == Approx(1.f).margin(1e-4));
+    }
+}
+
+TEST_CASE("Hungarian assignment beats greedy where greedy is locally wrong", "[perception][tracker]") {
+    // Greedy takes the 0.1 pair and leaves the other row without a partner inside the gate.
+    const std::vector<float> cost = {0.1f, 0.3f,   // row 0
+                                     0.2f, 9.f};  // row 1 (col 1 out of gate)
+    const auto g = assign_greedy(cost, 2, 2, 0.5f);
+    CHECK(g[0] == 0);
+    CHECK(g[1] == -1);
+    const auto h = assign_hungarian(cost, 2, 2, 0.5f);
+    CHECK(h[0] == 1);
+    CHECK(h[1] == 0);
+    // Rectangular and empty inputs.
+    CHECK(assign_hungarian({0.2f, 0.1f, 0.3f}, 1, 3, 0.5f)[0] == 1);
+    CHECK(assign_hungarian({}, 0, 0, 0.5f).empty());
+}
+
+TEST_CASE("prediction options follow a constant-velocity walker through misses", "[perception][tracker]") {
+    // After 5 scans at 1 m/s and 4 missed scans, each option predicts the walker's position.
+    for (const char* pred : {"shift", "history", "kalman"}) {
+        TrackerParams p;
+        p.prediction = pred;
+        p.gate_grows_with_missed = true;
+        Tracker tr(p, 0.1f);
+        for (int i = 0; i < 6; ++i) tr.update({person_at(2.f + 0.1f * i, 0.f)}, kNothingHidden);
+        for (int i = 0; i < 4; ++i) tr.update({}, kNothingHidden);
+        const auto rois = tr.predicted_rois();
+        REQUIRE(rois.size() == 1);
+        INFO(pred);
+        CHECK(rois[0].centre.x() == Approx(3.0f).margin(0.12));
+        // The walker reappears where predicted and is matched, not re-created.
+        tr.update({person_at(3.0f, 0.f)}, kNothingHidden);
+        REQUIRE(tr.tracks().size() == 1);
+        CHECK(tr.tracks()[0].missed == 0);
+    }
+}
+
+TEST_CASE("occlusion-aware coasting keeps a hidden track alive", "[perception][tracker]") {
+    // Hidden behind something for 30 scans: deleted as written, kept with coast_occluded.
+    const Tracker::OcclusionQuery hidden = [](const Eigen::Vector3f&) { return true; };
+    for (bool coast : {false, true}) {
+        TrackerParams p;
+        p.coast_occluded = coast;
+        Tracker tr(p, 0.1f);
+        for (int i = 0; i < 3; ++i) tr.update({person_at(3.f, 0.f)}, hidden);
+        for (int i = 0; i < 25; ++i) tr.update({}, hidden);
+        CHECK(tr.tracks().size() == (coast ? 1u : 0u));
+        if (coast) CHECK(confirmed(tr)[0].state == TrackState::Coasting);
+    }
+}
+
+TEST_CASE("history keeps at most 30 past states", "[perception][tracker]") {
+    Tracker tr(TrackerParams{}, 0.1f);
+    for (int i = 0; i < 50; ++i) tr.update({person_at(2.f + 0.01f * i, 0.f)}, kNothingHidden);
+    REQUIRE(tr.tracks().size() == 1);
+    CHECK(tr.tracks()[0].history.size() == 30);
+    CHECK(tr.tracks()[0].history.back().centre.x() == Approx(2.49f));
+}
