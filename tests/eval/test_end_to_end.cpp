@@ -130,3 +130,22 @@ TEST_CASE("e2e paced replay skips the frames a busy worker could not take") {
     CHECK(r.metrics.processed_frames == int64_t(r.stats.processed));
     CHECK(r.metrics.frequency() == Approx(double(r.stats.processed) / kFrames));
 }
+
+TEST_CASE("e2e --rate paces by the capture timestamps on the real clock") {
+    // 40 frames span 3.9 s of capture; at 20x that is >= 0.195 s of waiting for the last scan.
+    // A lower bound only (pacing happened); how fast the pipeline is belongs to the benchmarks.
+    const Capture& c = simulated("baseline", 40);
+    daemon::ReplayOptions o;
+    o.pcap_path = c.pcap;
+    o.meta_path = c.meta;
+    o.params = perception::preset_params("default");
+    o.rate = 20;
+    int lines = 0;
+    const auto st = daemon::run_offline_replay(
+        o, [&](const perception::FrameResult&, const std::string&) { ++lines; });
+    CHECK(st.scans == 40);
+    CHECK(st.processed + st.skipped == st.scans);
+    CHECK(lines == int(st.processed));
+    CHECK(st.wall_s >= 0.9 * st.capture_s / 20);
+    CHECK(st.capture_s == Approx(3.9).margin(0.11));
+}
