@@ -11,7 +11,8 @@ std::vector<int> assign_greedy(const std::vector<float>& cost, int rows, int col
     std::vector<std::tuple<float, int, int>> pairs;
     for (int r = 0; r < rows; ++r)
         for (int c = 0; c < cols; ++c)
-            if (cost[size_t(r) * cols + c] <= gate) pairs.emplace_back(cost[size_t(r) * cols + c], r, c);
+            if (cost[size_t(r) * cols + c] <= gate)
+                pairs.emplace_back(cost[size_t(r) * cols + c], r, c);
     std::sort(pairs.begin(), pairs.end());
     std::vector<int> row_to(size_t(rows), -1);
     std::vector<char> col_used(size_t(cols), 0);

@@ -98,7 +98,7 @@ void BackgroundModel::cover(const ScanGeometry& geom, size_t i, float rho,
     int r0, r1;
     geom.rows_within(el, half, r0, r1);
     const int col = seeds_[i] % geom.w;
-    const int hc = geom.col_half_window(half);
+    const int hc = geom.col_half_window(half, el);
     const bool all_cols = 2 * hc + 1 >= geom.w;
     for (int r = r0; r <= r1; ++r) {
         for (int dc = all_cols ? 0 : -hc; dc <= (all_cols ? geom.w - 1 : hc); ++dc) {
@@ -139,7 +139,7 @@ void BackgroundModel::rebuild_around(const ScanGeometry& geom, const std::vector
         int r0, r1;
         geom.rows_within(el, half, r0, r1);
         const int col = seeds_[i] % geom.w;
-        const int hc = geom.col_half_window(half);
+        const int hc = geom.col_half_window(half, el);
         for (int r = r0; r <= r1; ++r)
             for (int dc = -hc; dc <= hc; ++dc) {
                 const int c = ((col + dc) % geom.w + geom.w) % geom.w;

@@ -1,10 +1,9 @@
 // The three weak voters and the weighted vote count.
 #include "persontrack/perception/classifier.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Eigenvalues>
 
 namespace persontrack::perception {
 
@@ -17,10 +16,16 @@ float wrap(float a) {
 }
 }  // namespace
 
-int shape_vote(const Object& o, const ClassifierParams& p) {
-    const bool fits = o.points >= p.min_points && o.height >= p.min_height &&
-                      o.height <= p.max_height && o.width <= p.max_width &&
-                      o.length <= p.max_length && o.width <= p.max_aspect * o.height;
+int shape_vote(const Object& o, const ClassifierParams& p, const GroundContext& g) {
+    bool fits = o.points >= p.min_points && o.height >= p.min_height && o.height <= p.max_height &&
+                o.width <= p.max_width && o.length <= p.max_length &&
+                o.width <= p.max_aspect * o.height;
+    if (fits && p.max_floor_gap > 0 && !std::isnan(g.floor_z)) {
+        // The floor nearer than the lowest beam reaches is hidden: close persons look cut off.
+        const float dh = o.centroid.head<2>().norm() - 0.5f * o.length;
+        const float visible = std::max(g.floor_z, dh * std::tan(g.lowest_elevation));
+        fits = o.min.z() <= visible + p.max_floor_gap;
+    }
     return fits ? +1 : -1;
 }
 
@@ -106,10 +111,10 @@ bool in_shadow_of(const Object& o, const Object& occ, const ClassifierParams& p)
 }
 
 void classify(std::vector<Object>& objects, const VoxelSet& set, const ClassifierParams& p,
-              bool occluders_must_be_persons) {
+              bool occluders_must_be_persons, const GroundContext& ground) {
     for (auto& o : objects) {
         o.votes = Votes{};
-        o.votes.shape = shape_vote(o, p);
+        o.votes.shape = shape_vote(o, p, ground);
         o.votes.normals = normals_vote(o, set, p, &o.votes.normal_share, &o.votes.plane_rms);
     }
     auto tally = [&](Object& o) {
@@ -129,8 +134,8 @@ void classify(std::vector<Object>& objects, const VoxelSet& set, const Classifie
     // Only objects still in the running for "person" are checked (4.4.4).
     std::vector<char> occluder(objects.size());
     for (size_t j = 0; j < objects.size(); ++j)
-        occluder[j] = (!occluders_must_be_persons || objects[j].person) &&
-                      objects[j].points >= p.min_points;
+        occluder[j] =
+            (!occluders_must_be_persons || objects[j].person) && objects[j].points >= p.min_points;
     for (size_t i = 0; i < objects.size(); ++i) {
         Object& o = objects[i];
         if (o.votes.person_score < o.votes.background_score) continue;

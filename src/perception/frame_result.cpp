@@ -5,9 +5,12 @@ namespace persontrack::perception {
 
 const char* to_string(TrackState state) {
     switch (state) {
-        case TrackState::Tentative: return "tentative";
-        case TrackState::Confirmed: return "confirmed";
-        case TrackState::Coasting: return "coasting";
+        case TrackState::Tentative:
+            return "tentative";
+        case TrackState::Confirmed:
+            return "confirmed";
+        case TrackState::Coasting:
+            return "coasting";
     }
     return "unknown";
 }

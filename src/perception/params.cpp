@@ -9,14 +9,16 @@ PipelineParams preset_params(const std::string& name) {
     PipelineParams p;  // the struct defaults are the "default" preset
     p.preset = name;
     if (name == "default") return p;
-    if (name != "paper") throw std::invalid_argument("unknown pipeline preset '" + name +
-                                                     "' (expected default or paper)");
+    if (name != "paper")
+        throw std::invalid_argument("unknown pipeline preset '" + name +
+                                    "' (expected default or paper)");
     // As written in the thesis: sensor-axis normal shares, ROIs take every point, no retirement,
     // last-shift prediction, greedy GNN, fixed gate, recovery leaves the centre alone.
     p.background.retire_see_through = false;
     p.background.absorb_static_scans = 0;
     p.classifier.normals_rotation_invariant = false;
     p.classifier.min_height = 0.5f;
+    p.classifier.max_floor_gap = 0.f;
     p.roi_skip_background_surface = false;
     p.tracker.prediction = "shift";
     p.tracker.assignment = "gnn";

@@ -37,11 +37,11 @@ struct Pipeline::State {
     VoxelSet voxels;
     std::vector<Object> objects;
     std::vector<uint32_t> object_track;
-    std::vector<int> candidates;     // pixels handed to voxelization
-    std::vector<uint8_t> candidate;  // per pixel flag for the ROI merge
-    std::vector<RoiSphere> rois;     // predicted for the current scan
+    std::vector<int> candidates;                 // pixels handed to voxelization
+    std::vector<uint8_t> candidate;              // per pixel flag for the ROI merge
+    std::vector<RoiSphere> rois;                 // predicted for the current scan
     std::vector<Eigen::Vector3f> person_memory;  // person centroids seen while building the model
-    std::vector<float> prev_range;   // last scan's ranges, for the static-point counters
+    std::vector<float> prev_range;      // last scan's ranges, for the static-point counters
     std::vector<uint8_t> static_scans;  // per pixel: scans it has been moving but unchanged
 
     explicit State(const PipelineParams& p) : params(p), tracker(p.tracker, p.frame_period_s) {}
@@ -184,7 +184,7 @@ struct Pipeline::State {
         const int col = geom.col_of(std::atan2(roi.centre.y(), roi.centre.x()));
         int r0, r1;
         geom.rows_within(el, half, r0, r1);
-        const int hc = geom.col_half_window(half);
+        const int hc = geom.col_half_window(half, el);
         const float rad2 = roi.radius * roi.radius;
         for (int r = r0; r <= r1; ++r)
             for (int dc = -hc; dc <= hc; ++dc) {
@@ -227,7 +227,11 @@ struct Pipeline::State {
 
     void classify_objects(FrameResult& out, bool full_scan) {
         const auto t0 = Clock::now();
-        classify(objects, voxels, params.classifier, full_scan);
+        GroundContext ground;
+        ground.floor_z = floor_z;
+        if (!geom.altitude.empty())
+            ground.lowest_elevation = *std::min_element(geom.altitude.begin(), geom.altitude.end());
+        classify(objects, voxels, params.classifier, full_scan, ground);
         out.persons = int(std::count_if(objects.begin(), objects.end(),
                                         [](const Object& o) { return o.person; }));
         out.timings.classification = ms_since(t0);
@@ -271,8 +275,8 @@ struct Pipeline::State {
         const bool full = candidate.size() != n;  // creation scan: every point was voxelized
         for (size_t p = 0; p < n; ++p)
             if (scan.range_m[p] > 0)
-                d.point_labels[p] = (!full && candidate[p]) ? PointLabel::Moving
-                                                            : PointLabel::Background;
+                d.point_labels[p] =
+                    (!full && candidate[p]) ? PointLabel::Moving : PointLabel::Background;
         d.voxels.clear();
         d.objects.clear();
         std::vector<int> voxel_object(voxels.voxels.size(), -1);
@@ -282,7 +286,8 @@ struct Pipeline::State {
             const SuperVoxel& v = voxels.voxels[i];
             if (v.ground)
                 for (int k = 0; k < v.count; ++k)
-                    d.point_labels[size_t(voxels.members[size_t(v.first + k)])] = PointLabel::Ground;
+                    d.point_labels[size_t(voxels.members[size_t(v.first + k)])] =
+                        PointLabel::Ground;
             if (voxel_object[i] < 0) continue;
             DebugVoxel dv;
             dv.x = v.centre.x();
@@ -352,7 +357,7 @@ FrameResult Pipeline::process(const ScanPoints& scan) {
         s.classify_objects(out, false);  // 4.4
         if (s.phase == Phase::Calibrate) s.calibrate_background(scan, out);
     }
-    s.track(scan, out);  // 4.5, predicting the ROIs of the next scan
+    s.track(scan, out);          // 4.5, predicting the ROIs of the next scan
     s.absorb_static(scan, out);  // adaptive background: what stays put and is no person joins
 
     out.background_ready = s.phase == Phase::Ready;

@@ -9,7 +9,7 @@ namespace persontrack::perception {
 namespace {
 constexpr float kPi = 3.14159265358979f;
 constexpr float kAngleMargin = 0.002f;  // rad: residual beam azimuth error after destaggering
-constexpr float kOffsetMargin = 0.03f;  // m: beam origin offset (points are not on the pixel ray)
+constexpr float kOffsetMargin = 0.06f;  // m: twice the beam origin offset (points are off the ray)
 }  // namespace
 
 float cone_half_angle(float radius, float dist) {
@@ -35,9 +35,13 @@ void ScanGeometry::rows_within(float el, float half, int& r0, int& r1) const {
     }
 }
 
-int ScanGeometry::col_half_window(float half) const {
-    if (half >= kPi / 2) return w / 2;
-    return std::min(w / 2, int(std::ceil(half / col_step)) + 1);
+int ScanGeometry::col_half_window(float half, float el) const {
+    const float ce = std::cos(std::fabs(el));
+    if (half >= kPi / 2 || ce <= 0.f) return w / 2;
+    const float s = std::sin(half) / ce;  // widest azimuth deviation inside the cone
+    if (s >= 1.f) return w / 2;
+    const float az = std::asin(s) + 2 * az_slack;
+    return std::min(w / 2, int(std::ceil(az / col_step)) + 1);
 }
 
 ScanGeometry make_scan_geometry(const ScanPoints& scan) {
@@ -66,6 +70,16 @@ ScanGeometry make_scan_geometry(const ScanPoints& scan) {
     if (d > kPi) d -= 2 * kPi;
     if (d < -kPi) d += 2 * kPi;
     g.az_sign = d >= 0 ? 1.f : -1.f;
+    // Destaggering aligns columns only to the pixel shift; beams keep a residual azimuth offset.
+    for (int r = 0; r < scan.h; ++r)
+        for (int c = 0; c < w; ++c) {
+            const size_t p = size_t(r) * w + c;
+            const float az = std::atan2(scan.dir_y[p], scan.dir_x[p]);
+            float e = az - (g.az0 + g.az_sign * g.col_step * c);
+            e = std::fmod(e + 3 * kPi, 2 * kPi) - kPi;
+            g.az_slack = std::max(g.az_slack, std::fabs(e));
+        }
+    g.az_slack = std::min(g.az_slack, 0.1f);
     return g;
 }
 

@@ -31,7 +31,7 @@ void make_scan_points(const ouster::LidarScan& scan, const ouster::XYZLut& lut,
         const int shift = int(pixel_shift_by_row.size()) > r ? pixel_shift_by_row[r] : 0;
         const int s = ((shift % w) + w) % w;
         for (int c = 0; c < w; ++c) {
-            const size_t src = size_t(r) * w + c;           // staggered
+            const size_t src = size_t(r) * w + c;            // staggered
             const size_t dst = size_t(r) * w + (c + s) % w;  // destaggered (SDK convention)
             const uint32_t mm = scan.range.empty() ? 0 : scan.range[src];
             out.signal[dst] = scan.signal.empty() ? 0 : scan.signal[src];

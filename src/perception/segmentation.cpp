@@ -1,13 +1,12 @@
 // Chaining segmentation: voxel links from a coarse grid, merged with union-find.
 #include "persontrack/perception/segmentation.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numeric>
-
-#include <Eigen/Eigenvalues>
 
 namespace persontrack::perception {
 
@@ -41,18 +40,20 @@ bool linked(const SuperVoxel& a, const SuperVoxel& b, const ScanGeometry& geom,
             const SegmentationParams& params) {
     // eq. 4.1 per axis on the geometric (box) centres; the allowance bridges one beam gap.
     const float range = std::max(a.range, b.range);
-    const float gap = params.link_margin + params.link_gap_beams * geom.max_row_step * range;
+    const float gap =
+        params.link_margin +
+        std::min(params.link_gap_beams * geom.max_row_step * range, params.link_max_gap);
     const Eigen::Vector3f d = (a.box_centre() - b.box_centre()).cwiseAbs();
     const Eigen::Vector3f wd = (a.dims() + b.dims()) * 0.5f;
     if (d.x() > wd.x() + gap || d.y() > wd.y() + gap || d.z() > wd.z() + gap) return false;
     if (params.use_intensity) {  // eq. 4.2, w_I = max of the variances
-        const float s = std::max(std::sqrt(std::max(a.var_signal, b.var_signal)),
-                                 params.intensity_min_sigma);
+        const float s =
+            std::max(std::sqrt(std::max(a.var_signal, b.var_signal)), params.intensity_min_sigma);
         if (std::fabs(a.mean_signal - b.mean_signal) > 3 * s) return false;
     }
     if (params.use_reflectivity) {  // eq. 4.3
-        const float s = std::max(std::sqrt(std::max(a.var_refl, b.var_refl)),
-                                 params.reflectivity_min_sigma);
+        const float s =
+            std::max(std::sqrt(std::max(a.var_refl, b.var_refl)), params.reflectivity_min_sigma);
         if (std::fabs(a.mean_refl - b.mean_refl) > 3 * s) return false;
     }
     return true;
@@ -68,7 +69,8 @@ void segment(const VoxelSet& set, const ScanGeometry& geom, const SegmentationPa
     for (const auto& v : set.voxels) max_range = std::max(max_range, v.range);
     float cell = 0.4f;
     for (const auto& v : set.voxels) cell = std::max(cell, v.dims().maxCoeff());
-    cell += params.link_margin + params.link_gap_beams * geom.max_row_step * max_range;
+    cell += params.link_margin +
+            std::min(params.link_gap_beams * geom.max_row_step * max_range, params.link_max_gap);
     auto key_of = [&](int ix, int iy, int iz) -> int64_t {
         return (int64_t(ix + (1 << 20)) << 42) | (int64_t(iy + (1 << 20)) << 21) |
                int64_t(iz + (1 << 20));
@@ -80,8 +82,8 @@ void segment(const VoxelSet& set, const ScanGeometry& geom, const SegmentationPa
         const SuperVoxel& v = set.voxels[size_t(i)];
         if (v.ground || v.sparse) continue;
         const Eigen::Vector3f c = v.box_centre() / cell;
-        cells[size_t(i)] = Eigen::Vector3i(int(std::floor(c.x())), int(std::floor(c.y())),
-                                           int(std::floor(c.z())));
+        cells[size_t(i)] =
+            Eigen::Vector3i(int(std::floor(c.x())), int(std::floor(c.y())), int(std::floor(c.z())));
         keyed.emplace_back(key_of(cells[i].x(), cells[i].y(), cells[i].z()), i);
     }
     std::sort(keyed.begin(), keyed.end());

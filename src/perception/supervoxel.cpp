@@ -1,11 +1,10 @@
 // Algorithm 1 on the organised image: the search window is bounded by range and beam spacing.
 #include "persontrack/perception/supervoxel.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <Eigen/Eigenvalues>
 
 namespace persontrack::perception {
 
@@ -21,7 +20,7 @@ void for_window(const ScanPoints& scan, const ScanGeometry& geom, int seed, floa
     geom.rows_within(geom.altitude[row], half + geom.max_row_step * 0.05f, r0, r1);
     r0 = std::min(r0, row);
     r1 = std::max(r1, row);
-    const int hc = geom.col_half_window(half);
+    const int hc = geom.col_half_window(half, geom.altitude[row]);
     for (int r = r0; r <= r1; ++r) {
         const int base = r * w;
         if (2 * hc + 1 >= w) {

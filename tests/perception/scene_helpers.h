@@ -19,8 +19,9 @@ struct Analysed {
 };
 
 // Full-scan voxelization (ground removed), segmentation and classification, as on a first scan.
-inline Analysed analyse(const Scene& scene, const persontrack::perception::PipelineParams& p =
-                                                persontrack::perception::preset_params("default"),
+inline Analysed analyse(const Scene& scene,
+                        const persontrack::perception::PipelineParams& p =
+                            persontrack::perception::preset_params("default"),
                         bool full_scan = true) {
     using namespace persontrack::perception;
     Analysed a;

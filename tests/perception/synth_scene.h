@@ -37,7 +37,8 @@ struct Scene {
         p.signal = s, p.reflectivity = r;
         prims.push_back(p);
     }
-    void cylinder(float cx, float cy, float rx, float ry, float z0, float z1, uint16_t s, uint8_t r) {
+    void cylinder(float cx, float cy, float rx, float ry, float z0, float z1, uint16_t s,
+                  uint8_t r) {
         Prim p;
         p.kind = Prim::Cylinder;
         p.a[0] = cx, p.a[1] = cy, p.a[2] = z0, p.b[0] = rx, p.b[1] = ry, p.b[2] = z1;
@@ -76,7 +77,7 @@ struct Scene {
         box(-4.f, -4.f, f, -3.9f, 6.f, top);
         box(7.9f, -4.f, f, 8.f, 6.f, top);
         box(-4.f, -4.f, top, 8.f, 6.f, top + 0.05f, 600, 90);
-        box(3.f, 3.f, f, 4.2f, 3.6f, f + 0.75f, 650, 100);  // desk
+        box(3.f, 3.f, f, 4.2f, 3.6f, f + 0.75f, 650, 100);       // desk
         box(-2.5f, -3.9f, f, -0.5f, -3.4f, f + 1.9f, 700, 140);  // shelf along a wall
     }
 };
@@ -148,8 +149,8 @@ inline persontrack::perception::ScanPoints render(const Scene& scene, const Sens
     std::normal_distribution<float> noise(0.f, sensor.range_noise);
     std::normal_distribution<float> sig_noise(0.f, 1.f);
     for (int r = 0; r < sensor.h; ++r) {
-        const float alt = (sensor.fov_up_deg + (sensor.fov_down_deg - sensor.fov_up_deg) * r /
-                                                   float(sensor.h - 1)) *
+        const float alt = (sensor.fov_up_deg +
+                           (sensor.fov_down_deg - sensor.fov_up_deg) * r / float(sensor.h - 1)) *
                           kPi / 180.f;
         for (int c = 0; c < sensor.w; ++c) {
             const float az = 2 * kPi - c * 2 * kPi / sensor.w;

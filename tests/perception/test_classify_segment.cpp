@@ -1,7 +1,6 @@
 // Segmentation by chaining (4.3) and the three weak voters (4.4) on constructed scenes.
-#include <cmath>
-
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "scene_helpers.h"
 
@@ -23,13 +22,14 @@ TEST_CASE("a wall segment is voted background by its normals", "[perception][cla
     }
 }
 
-TEST_CASE("a diagonal wall is background with rotation-invariant normals", "[perception][classify]") {
+TEST_CASE("a diagonal wall is background with rotation-invariant normals",
+          "[perception][classify]") {
     // At 45 degrees |n_x| and |n_y| share equally, which the paper's axis test misses.
     pt_synth::Scene s;
     for (int i = 0; i < 8; ++i) {  // a staircase of thin boxes approximating a 45-degree panel
         const float t = i * 0.075f;
-        s.box(3.f + t, 3.f - t - 0.075f, s.floor_z, 3.f + t + 0.075f, 3.f - t, s.floor_z + 1.8f, 800,
-              120);
+        s.box(3.f + t, 3.f - t - 0.075f, s.floor_z, 3.f + t + 0.075f, 3.f - t, s.floor_z + 1.8f,
+              800, 120);
     }
     const auto a = pt_synth::analyse(s, preset_params("default"));
     const Object* o = pt_synth::nearest(a, 3.3f, 2.7f);
@@ -152,7 +152,8 @@ TEST_CASE("a shadow object behind a moving person gets the shadow vote", "[perce
 }
 
 TEST_CASE("vote weights decide ties", "[perception][classify]") {
-    // Shape (person) against normals (background): a tie is background; weighting shape 2x flips it.
+    // Shape (person) against normals (background): a tie is background; weighting shape 2x flips
+    // it.
     pt_synth::Scene s;
     s.box(4.f, -0.3f, s.floor_z, 4.05f, 0.3f, s.floor_z + 1.8f, 800, 120);
     auto p = preset_params("default");

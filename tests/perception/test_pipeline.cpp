@@ -1,9 +1,8 @@
 // The whole pipeline (Fig. 4.1) on rendered scenes: background model, movement, tracks, debug.
-#include <cmath>
-#include <string>
-
 #include <Eigen/Core>
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <string>
 
 #include "persontrack/perception/pipeline.h"
 #include "synth_scene.h"
@@ -64,9 +63,8 @@ TEST_CASE("a walking person is tracked with one id", "[perception][pipeline]") {
     for (int f = 0; f < 40; ++f) {
         const bool present = f >= 6;
         const Eigen::Vector2f truth = w.at(f - 6);
-        const FrameResult r = pipe.process(office_scan(present ? std::vector<Eigen::Vector2f>{truth}
-                                                               : std::vector<Eigen::Vector2f>{},
-                                                       f));
+        const FrameResult r = pipe.process(office_scan(
+            present ? std::vector<Eigen::Vector2f>{truth} : std::vector<Eigen::Vector2f>{}, f));
         if (!present) {
             CHECK(r.tracks.empty());
             continue;
@@ -82,7 +80,8 @@ TEST_CASE("a walking person is tracked with one id", "[perception][pipeline]") {
     CHECK(confirmed_frames >= frames_with_person - 4);
 }
 
-TEST_CASE("a person standing still at start-up stays out of the background", "[perception][pipeline]") {
+TEST_CASE("a person standing still at start-up stays out of the background",
+          "[perception][pipeline]") {
     // Standing from the first scan on: after calibration their pixels are moving/person, none is
     // background, and they are tracked from the start.
     auto p = preset_params("default");
@@ -114,7 +113,8 @@ TEST_CASE("a person standing still at start-up stays out of the background", "[p
     CHECK(background == 0);
 }
 
-TEST_CASE("a person wrongly in the background is found once they move away", "[perception][pipeline]") {
+TEST_CASE("a person wrongly in the background is found once they move away",
+          "[perception][pipeline]") {
     // During model creation nothing may be a person (a classifier that never says so), so the
     // standing person is background. After normal settings return, walking away makes them
     // a track, and their old place is retired from the model as it is now seen through.
@@ -158,7 +158,7 @@ TEST_CASE("two persons walking side by side give two tracks", "[perception][pipe
         for (int f = 0; f < 20; ++f) {
             const float x = 1.5f + 0.1f * f;
             r = pipe.process(office_scan(f < 5 ? std::vector<Eigen::Vector2f>{}
-                                                : std::vector<Eigen::Vector2f>{{x, -1.f}, {x, 0.2f}},
+                                               : std::vector<Eigen::Vector2f>{{x, -1.f}, {x, 0.2f}},
                                          f));
         }
         INFO(preset);
@@ -179,7 +179,7 @@ TEST_CASE("debug output lists objects, votes and point labels", "[perception][pi
     FrameResult r;
     for (int f = 0; f < 8; ++f)
         r = pipe.process(office_scan(f < 5 ? std::vector<Eigen::Vector2f>{}
-                                            : std::vector<Eigen::Vector2f>{{2.5f + 0.1f * f, 0.5f}},
+                                           : std::vector<Eigen::Vector2f>{{2.5f + 0.1f * f, 0.5f}},
                                      f));
     REQUIRE(r.debug.point_labels.size() == size_t(r.debug.w * r.debug.h));
     CHECK(count_label(r, PointLabel::Person) > 50);

@@ -1,8 +1,7 @@
 // Super-voxels (Alg. 1): size bound, statistics, ground removal, window search vs brute force.
 #include <algorithm>
-#include <cmath>
-
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "persontrack/perception/scan_geometry.h"
 #include "persontrack/perception/supervoxel.h"

@@ -1,7 +1,6 @@
 // Track handler (4.5): confirmation, deletion, recover by distance, gate scaling, ids, options.
-#include <cmath>
-
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "persontrack/perception/assignment.h"
 #include "persontrack/perception/tracker.h"
@@ -32,7 +31,8 @@ const Tracker::OcclusionQuery kNothingHidden = [](const Eigen::Vector3f&) { retu
 
 }  // namespace
 
-TEST_CASE("a track is confirmed after 3 consecutive person classifications", "[perception][tracker]") {
+TEST_CASE("a track is confirmed after 3 consecutive person classifications",
+          "[perception][tracker]") {
     // Scans 1 and 2 leave it tentative (reported only on request); scan 3 confirms it.
     Tracker tr(TrackerParams{}, 0.1f);
     for (int i = 0; i < 2; ++i) {
@@ -91,8 +91,8 @@ TEST_CASE("recover by distance keeps a misclassified person tracked", "[percepti
     tr.update({crouch}, kNothingHidden, &assigned);
     REQUIRE(assigned.size() == 1);
     CHECK(assigned[0] == tr.tracks()[0].id);
-    CHECK(tr.tracks()[0].missed == 0);                   // not counted as a miss
-    CHECK(tr.tracks()[0].centre.x() == Approx(3.2f));    // centre only moves on a person match
+    CHECK(tr.tracks()[0].missed == 0);                 // not counted as a miss
+    CHECK(tr.tracks()[0].centre.x() == Approx(3.2f));  // centre only moves on a person match
     // A wall-like object in the gate is not recovered and the attempt counts.
     Object wall = person_at(3.3f, 0.f, false);
     wall.votes.normals = -1;
@@ -158,9 +158,10 @@ TEST_CASE("two crossing persons keep their ids", "[perception][tracker]") {
     }
 }
 
-TEST_CASE("Hungarian assignment beats greedy where greedy is locally wrong", "[perception][tracker]") {
+TEST_CASE("Hungarian assignment beats greedy where greedy is locally wrong",
+          "[perception][tracker]") {
     // Greedy takes the 0.1 pair and leaves the other row without a partner inside the gate.
-    const std::vector<float> cost = {0.1f, 0.3f,   // row 0
+    const std::vector<float> cost = {0.1f, 0.3f,  // row 0
                                      0.2f, 9.f};  // row 1 (col 1 out of gate)
     const auto g = assign_greedy(cost, 2, 2, 0.5f);
     CHECK(g[0] == 0);
@@ -173,7 +174,8 @@ TEST_CASE("Hungarian assignment beats greedy where greedy is locally wrong", "[p
     CHECK(assign_hungarian({}, 0, 0, 0.5f).empty());
 }
 
-TEST_CASE("prediction options follow a constant-velocity walker through misses", "[perception][tracker]") {
+TEST_CASE("prediction options follow a constant-velocity walker through misses",
+          "[perception][tracker]") {
     // After 5 scans at 1 m/s and 4 missed scans, each option predicts the walker's position.
     for (const char* pred : {"shift", "history", "kalman"}) {
         TrackerParams p;

@@ -1,10 +1,9 @@
 // Background model (thesis 4.2.1) with an O(1) per-point test for background subtraction (4.2.2).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "persontrack/perception/params.h"
 #include "persontrack/perception/scan_geometry.h"
@@ -36,7 +35,9 @@ public:
         return (range >= s.lo[0] && range <= s.hi[0]) || (range >= s.lo[1] && range <= s.hi[1]);
     }
     // Range of the background surface seen on pixel p at creation, 0 if none.
-    float surface_range(int p) const { return owner_range_.empty() ? 0.f : owner_range_[size_t(p)]; }
+    float surface_range(int p) const {
+        return owner_range_.empty() ? 0.f : owner_range_[size_t(p)];
+    }
     // Counts pixels now seen through (longer range or no return) per voxel and retires voxels seen
     // through for bp.retire_scans scans in a row. Returns how many were retired (model rebuilt).
     int retire_see_through(const ScanPoints& scan, const ScanGeometry& geom,
@@ -55,11 +56,11 @@ private:
 
     std::vector<BackgroundVoxel> voxels_;
     std::vector<Slot> slots_;
-    std::vector<int32_t> owner_;       // per pixel: background voxel whose member it was, -1
-    std::vector<float> owner_range_;   // per pixel: its range then
+    std::vector<int32_t> owner_;            // per pixel: background voxel whose member it was, -1
+    std::vector<float> owner_range_;        // per pixel: its range then
     std::vector<uint16_t> through_, seen_;  // per voxel counts in the current scan
     std::vector<uint8_t> streak_;
-    std::vector<int> seeds_;  // per voxel: the centre pixel
+    std::vector<int> seeds_;                    // per voxel: the centre pixel
     std::vector<float> dir_x_, dir_y_, dir_z_;  // pixel rays of the sensor
     int live_ = 0;
     int w_ = 0, h_ = 0;

@@ -1,6 +1,7 @@
 // Classification by three weighted weak voters (thesis 4.4): shape, normals, shadow.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "persontrack/perception/params.h"
@@ -9,8 +10,15 @@
 
 namespace persontrack::perception {
 
-// Shape (4.4.2), always votes: +1 if height, width and length fit a person, else -1.
-int shape_vote(const Object& obj, const ClassifierParams& p);
+// Where the floor is, so a person can be required to stand on it.
+struct GroundContext {
+    float floor_z = std::numeric_limits<float>::quiet_NaN();  // sensor frame, NaN if unknown
+    float lowest_elevation = -0.4f;  // rad, lowest beam: nearer floor is out of view
+};
+
+// Shape (4.4.2), always votes: +1 if height, width and length fit a person (and, if the floor is
+// known, the object reaches down to it), else -1.
+int shape_vote(const Object& obj, const ClassifierParams& p, const GroundContext& ground = {});
 
 // Normals (4.4.3): -1 if the mean |n_x| or |n_y| share of the object's voxel normals exceeds
 // p.normals_share (a wall), else 0. `share` receives the larger of the two shares.
@@ -26,6 +34,6 @@ bool in_shadow_of(const Object& obj, const Object& occluder, const ClassifierPar
 // that the other voters leave as persons when `occluders_must_be_persons` (full-scan case),
 // otherwise every moving object.
 void classify(std::vector<Object>& objects, const VoxelSet& set, const ClassifierParams& p,
-              bool occluders_must_be_persons);
+              bool occluders_must_be_persons, const GroundContext& ground = {});
 
 }  // namespace persontrack::perception

@@ -39,9 +39,9 @@ struct Votes {
 };
 
 struct DebugVoxel {
-    float x = 0, y = 0, z = 0;         // centre (search point)
-    float sx = 0, sy = 0, sz = 0;      // dimensions, m
-    float nx = 0, ny = 0, nz = 0;      // normal
+    float x = 0, y = 0, z = 0;     // centre (search point)
+    float sx = 0, sy = 0, sz = 0;  // dimensions, m
+    float nx = 0, ny = 0, nz = 0;  // normal
     int points = 0;
     int object = -1;  // index into DebugFrame::objects, -1 if in none
 };
@@ -52,7 +52,7 @@ struct DebugObject {
     int points = 0;
     Votes votes;
     bool person = false;
-    int track_id = 0;  // 0 when not assigned
+    int track_id = 0;         // 0 when not assigned
     std::vector<int> voxels;  // indices into DebugFrame::voxels
 };
 
@@ -66,9 +66,9 @@ struct DebugFrame {
 struct FrameResult {
     uint16_t frame_id = 0;
     uint64_t sensor_time_ns = 0;
-    bool background_ready = false;      // false while the model is being built/calibrated
-    std::vector<TrackOutput> tracks;    // confirmed (and coasting) tracks
-    std::vector<TrackOutput> tentative; // filled only when requested in the params
+    bool background_ready = false;       // false while the model is being built/calibrated
+    std::vector<TrackOutput> tracks;     // confirmed (and coasting) tracks
+    std::vector<TrackOutput> tentative;  // filled only when requested in the params
     StageTimings timings;
     int moving_points = 0;
     int moving_voxels = 0;

@@ -7,67 +7,75 @@
 namespace persontrack::perception {
 
 struct VoxelParams {
-    float radius = 0.2f;           // m, r: a voxel holds points within r of its search point (<= 2r)
-    int min_points = 3;            // points, minimum density of a moving voxel (Alg. 2)
-    float min_range = 0.3f;        // m, returns closer than this (sensor mount, dust) are ignored
+    float radius = 0.2f;     // m, r: a voxel holds points within r of its search point (<= 2r)
+    int min_points = 3;      // points, minimum density of a moving voxel (Alg. 2)
+    float min_range = 0.3f;  // m, returns closer than this (sensor mount, dust) are ignored
     float ground_normal_z = 0.9f;  // |n_z| above this (near the floor) marks a ground voxel
-    float ground_max_height = 0.3f;  // m above the estimated floor within which flat voxels are ground
-    float floor_band = 0.06f;      // m above the floor where any voxel is ground (noisy normals)
+    float ground_max_height =
+        0.3f;                  // m above the estimated floor within which flat voxels are ground
+    float floor_band = 0.06f;  // m above the floor where any voxel is ground (noisy normals)
 };
 
 struct BackgroundParams {
-    int calibration_scans = 4;     // scans after the first that refine the model (4.2.1)
-    float radius_factor = 2.0f;    // points within radius_factor * r of a background voxel centre are static
+    int calibration_scans = 4;  // scans after the first that refine the model (4.2.1)
+    float radius_factor =
+        2.0f;  // points within radius_factor * r of a background voxel centre are static
     bool retire_see_through = true;  // drop background voxels that the sensor now sees through
-    float see_through_margin = 0.4f; // m, range beyond a voxel's own range that counts as seen-through
+    float see_through_margin =
+        0.4f;  // m, range beyond a voxel's own range that counts as seen-through
     float see_through_share = 0.6f;  // share of a voxel's pixels seen through in one scan
-    int retire_scans = 5;          // consecutive seen-through scans before the voxel is retired
+    int retire_scans = 5;            // consecutive seen-through scans before the voxel is retired
     int absorb_static_scans = 10;  // scans a moving voxel must stay put (no track near) to join the
                                    // model, e.g. a wall revealed from a start-up shadow; 0 = never
     float absorb_tolerance = 0.05f;  // m, range change per scan still counted as "put"
 };
 
 struct SegmentationParams {
-    float link_margin = 0.1f;      // m added to w_D (eq. 4.1) so voxels separated by one beam gap link
-    float link_gap_beams = 1.3f;   // beam spacings at the voxel's range also added to w_D
+    float link_margin = 0.1f;  // m added to w_D (eq. 4.1) so voxels separated by one beam gap link
+    float link_gap_beams = 1.3f;          // beam spacings at the voxel's range also added to w_D
+    float link_max_gap = 0.4f;            // m, cap of that beam-gap allowance (far, sparse voxels)
     float intensity_min_sigma = 8.0f;     // signal counts, floor of sqrt(w_I) (single-point voxels)
     float reflectivity_min_sigma = 4.0f;  // reflectivity units, floor of sqrt(w_R)
-    bool use_intensity = true;     // apply eq. 4.2
-    bool use_reflectivity = true;  // apply eq. 4.3
+    bool use_intensity = true;            // apply eq. 4.2
+    bool use_reflectivity = true;         // apply eq. 4.3
 };
 
 struct ClassifierParams {
-    float max_height = 2.3f;    // m, tallest person
-    float min_height = 1.0f;    // m, shortest upright (or chopped-by-FOV) person
-    float max_width = 1.8f;     // m, arms fully extended
-    float max_length = 1.0f;    // m, the short horizontal side of a person
-    float max_aspect = 1.2f;    // width may exceed height at most by this factor
-    int min_points = 8;         // points, objects smaller than this vote background by shape
+    float max_height = 2.3f;      // m, tallest person
+    float min_height = 1.0f;      // m, shortest upright (or chopped-by-FOV) person
+    float max_width = 1.8f;       // m, arms fully extended
+    float max_length = 1.0f;      // m, the short horizontal side of a person
+    float max_aspect = 1.2f;      // width may exceed height at most by this factor
+    int min_points = 8;           // points, objects smaller than this vote background by shape
+    float max_floor_gap = 0.6f;   // m a person's lowest point may float above the lowest visible
+                                  // floor (0 = no check): lamps, shelves, treetops are no persons
     float normals_share = 0.72f;  // mean |n_x| or |n_y| share above this votes background
     bool normals_rotation_invariant = true;  // measure the share along the object's own wall axis
-    float wall_plane_rms = 0.015f;  // m; with rotation invariance a coherent-normal object is a wall
-                                    // only if its voxel means also lie this close to one plane
-    bool shadow = true;         // run the shadow voter
-    float shadow_overlap = 0.5f;  // share of an object's azimuth span inside a closer object's shadow
+    float wall_plane_rms = 0.015f;  // m; with rotation invariance a coherent-normal object is a
+                                    // wall only if its voxel means also lie this close to one plane
+    bool shadow = true;  // run the shadow voter
+    float shadow_overlap =
+        0.5f;  // share of an object's azimuth span inside a closer object's shadow
     float shadow_margin_deg = 1.0f;  // deg widening the occluder's angular span
     float shape_weight = 1.0f, normals_weight = 1.0f, shadow_weight = 1.0f;  // vote weights
 };
 
 struct TrackerParams {
-    int confirm_hits = 3;      // Track Threshold: consecutive person classifications to confirm
-    int confirm_window = 3;    // scans a tentative track may take to reach it, then dropped
-    float gate_m = 0.5f;       // m, max inter-scan translation at 10 Hz, scaled by frame period
-    int max_missed = 20;       // scans without a person match before a track is deleted
-    int history = 30;          // past states kept per track
+    int confirm_hits = 3;         // Track Threshold: consecutive person classifications to confirm
+    int confirm_window = 3;       // scans a tentative track may take to reach it, then dropped
+    float gate_m = 0.5f;          // m, max inter-scan translation at 10 Hz, scaled by frame period
+    int max_missed = 20;          // scans without a person match before a track is deleted
+    int history = 30;             // past states kept per track
     float recover_gate_m = 0.5f;  // m, gate around the constant-velocity prediction (Alg. 3)
-    float roi_radius_m = 0.8f;    // m, sphere around each predicted centre fed to movement detection
+    float roi_radius_m = 0.8f;  // m, sphere around each predicted centre fed to movement detection
     // Looser person conditions of recover by distance (Alg. 3, line 6).
     float recover_max_height = 2.4f, recover_max_width = 2.0f, recover_max_length = 1.5f;  // m
-    float recover_min_height = 0.3f;  // m
+    float recover_min_height = 0.3f;                                                       // m
     int recover_min_points = 5;
     // Future-work options (thesis ch. 6), named; "paper" preset keeps the method as written.
-    std::string prediction = "shift";  // "shift" (last shift), "history" (fit over kept states), "kalman"
-    std::string assignment = "gnn";    // "gnn" (greedy nearest) or "hungarian" (global)
+    std::string prediction =
+        "shift";  // "shift" (last shift), "history" (fit over kept states), "kalman"
+    std::string assignment = "gnn";       // "gnn" (greedy nearest) or "hungarian" (global)
     bool gate_grows_with_missed = false;  // gate scales with (missed + 1), capped at 3x
     bool recover_updates_centre = false;  // a recovered object also moves the track (damped)
     bool coast_occluded = false;  // a missed track hidden behind something closer does not age
@@ -84,7 +92,7 @@ struct PipelineParams {
     SegmentationParams segmentation;
     ClassifierParams classifier;
     TrackerParams tracker;
-    bool report_tentative = false;  // also fill FrameResult::tentative
+    bool report_tentative = false;            // also fill FrameResult::tentative
     bool roi_skip_background_surface = true;  // ROIs add points in front of the background only
     float roi_surface_margin = 0.15f;  // m a ROI point must lie in front of the background surface
     bool debug = false;  // fill FrameResult::debug (objects, voxels, votes, point labels)

@@ -1,4 +1,5 @@
-// Angular layout of the destaggered image: which rows and columns can hold a point near a given one.
+// Angular layout of the destaggered image: which rows and columns can hold a point near a given
+// one.
 #pragma once
 
 #include <vector>
@@ -14,14 +15,16 @@ struct ScanGeometry {
     float az0 = 0;                // rad, azimuth of column 0
     float az_sign = -1;           // azimuth change per column (+1 or -1) * col_step
     float max_row_step = 0;       // rad, widest gap between neighbouring beams
+    float az_slack = 0;           // rad, largest pixel azimuth error against its column's nominal
 
     bool valid() const { return w > 0 && h > 0; }
     // Column nearest to an azimuth (rad), in [0, w).
     int col_of(float azimuth) const;
     // Rows whose beam altitude lies within [el - half, el + half]; r0 > r1 when none.
     void rows_within(float el, float half, int& r0, int& r1) const;
-    // Half-width in columns of a cone of angular radius `half` rad (covers all columns if wide).
-    int col_half_window(float half) const;
+    // Half-width in columns of a cone of angular radius `half` rad around elevation `el` rad
+    // (azimuth spans widen by 1 / cos(el) off the horizon; all columns if too wide).
+    int col_half_window(float half, float el) const;
 };
 
 // Reads the geometry from the per-pixel directions (the same for every scan of a sensor).

@@ -19,7 +19,7 @@ struct ScanPoints {
     // neighbouring azimuths. Metres in the sensor frame; range 0 marks "no return".
     std::vector<float> x, y, z;
     std::vector<float> range_m;
-    std::vector<uint16_t> signal;       // "intensity" in the thesis
+    std::vector<uint16_t> signal;  // "intensity" in the thesis
     std::vector<uint8_t> reflectivity;
     // Unit beam direction per pixel (also where there is no return): the perception layer finds
     // neighbours and background intervals along these rays. range_m is |(x, y, z)|.

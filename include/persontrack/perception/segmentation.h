@@ -1,9 +1,8 @@
 // Segmentation by chaining super-voxels (thesis 4.3, eqs. 4.1-4.3); chains sharing links merge.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "persontrack/perception/frame_result.h"
 #include "persontrack/perception/params.h"
@@ -28,8 +27,8 @@ struct Object {
 };
 
 // Links voxels (principal V_p, secondary V_n) when, per axis, |V_pC - V_nC| <= w_D (mean of their
-// dimensions plus a beam-gap allowance), |V_pI - V_nI| <= 3 sqrt(w_I), |V_pR - V_nR| <= 3 sqrt(w_R);
-// linked components (union-find) are the objects. Ground voxels are skipped.
+// dimensions plus a beam-gap allowance), |V_pI - V_nI| <= 3 sqrt(w_I), |V_pR - V_nR| <= 3
+// sqrt(w_R); linked components (union-find) are the objects. Ground voxels are skipped.
 void segment(const VoxelSet& set, const ScanGeometry& geom, const SegmentationParams& params,
              std::vector<std::vector<int>>& components);
 

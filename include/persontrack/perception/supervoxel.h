@@ -1,10 +1,10 @@
-// Super-voxels (thesis 4.1, Algorithm 1): radius-neighbour voxels of at most 2r with point statistics.
+// Super-voxels (thesis 4.1, Algorithm 1): radius-neighbour voxels of at most 2r with point
+// statistics.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "persontrack/perception/params.h"
 #include "persontrack/perception/scan_geometry.h"
@@ -13,11 +13,11 @@
 namespace persontrack::perception {
 
 struct SuperVoxel {
-    int seed = -1;             // pixel of the search point, which is the voxel centre (Alg. 1 line 4)
-    Eigen::Vector3f centre{0, 0, 0};  // the search point
-    Eigen::Vector3f mean{0, 0, 0};    // mean of its points
+    int seed = -1;  // pixel of the search point, which is the voxel centre (Alg. 1 line 4)
+    Eigen::Vector3f centre{0, 0, 0};             // the search point
+    Eigen::Vector3f mean{0, 0, 0};               // mean of its points
     Eigen::Vector3f min{0, 0, 0}, max{0, 0, 0};  // bounds of its points
-    Eigen::Vector3f normal{0, 0, 0};  // unit PCA normal; zero with fewer than 3 points
+    Eigen::Vector3f normal{0, 0, 0};             // unit PCA normal; zero with fewer than 3 points
     int count = 0;
     float mean_signal = 0, var_signal = 0;  // "intensity" in the thesis
     float mean_refl = 0, var_refl = 0;

@@ -2,13 +2,12 @@
 // and predicted regions of interest, plus the future-work options named in TrackerParams.
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/LU>
 #include <cstdint>
 #include <deque>
 #include <functional>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/LU>
 
 #include "persontrack/perception/frame_result.h"
 #include "persontrack/perception/params.h"
@@ -27,11 +26,11 @@ struct TrackRecord {  // one kept past state
 struct Track {
     uint32_t id = 0;
     bool confirmed = false;
-    bool coasting = false;   // missed, but hidden behind something closer
-    int hits = 0;            // person classifications assigned (within the confirm window)
-    int scans = 0;           // scans since creation, counting the first
-    int missed = 0;          // tracking attempts without a person match
-    int coasted = 0;         // scans not counted as missed because the track was hidden
+    bool coasting = false;            // missed, but hidden behind something closer
+    int hits = 0;                     // person classifications assigned (within the confirm window)
+    int scans = 0;                    // scans since creation, counting the first
+    int missed = 0;                   // tracking attempts without a person match
+    int coasted = 0;                  // scans not counted as missed because the track was hidden
     Eigen::Vector3f centre{0, 0, 0};  // last person-matched centroid
     Eigen::Vector2f shift{0, 0};      // last shift per scan
     Eigen::Vector3f dims{0, 0, 0};
