@@ -3,6 +3,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -96,6 +97,10 @@ void parse_sensor(const Ctx& cx, const YAML::Node& n, SensorSpec& s) {
         if (v < 0 || v > 16777215) cx.fail(n["init_id"], "sensor.init_id", "24 bits");
         s.init_id = uint32_t(v);
     }
+    static const char* kModes[] = {"512x10", "512x20", "1024x10", "1024x20", "2048x10"};
+    if (std::find(std::begin(kModes), std::end(kModes), s.lidar_mode) == std::end(kModes))
+        cx.fail(n["lidar_mode"], "sensor.lidar_mode",
+                "'" + s.lidar_mode + "' (512x10, 512x20, 1024x10, 1024x20, 2048x10)");
     if (s.profile != "LEGACY" && s.profile != "RNG19_RFL8_SIG16_NIR16")
         cx.fail(n["profile"], "sensor.profile", "LEGACY or RNG19_RFL8_SIG16_NIR16");
     if (s.range_noise_m < 0) cx.fail(n["range_noise"], "sensor.range_noise", "must be >= 0");
