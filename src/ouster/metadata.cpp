@@ -30,7 +30,7 @@ struct Field {
 Field find(std::initializer_list<std::pair<const json*, std::string>> places) {
     Field f;
     for (const auto& [obj, key] : places) {
-        if (f.name.empty()) f.name = key;
+        if (f.name.empty() && obj != nullptr) f.name = key;  // name it as this layout would
         if (const json* v = member(obj, key.substr(key.rfind('.') + 1).c_str())) {
             f.value = v;
             f.name = key;
@@ -53,9 +53,14 @@ int integer(const Field& f) {
 }
 
 std::string text(const Field& f) {
-    if (f.value->is_string()) return f.value->get<std::string>();
-    if (f.value->is_number_integer()) return std::to_string(f.value->get<int64_t>());
-    fail(f.name, "must be a string");
+    if (!f.value->is_string()) fail(f.name, "must be a string");
+    return f.value->get<std::string>();
+}
+
+// Serial numbers appear as strings or as plain integers.
+std::string id_text(const Field& f) {
+    if (f.value->is_number_unsigned()) return std::to_string(f.value->get<uint64_t>());
+    return text(f);
 }
 
 std::vector<double> numbers(const Field& f) {
@@ -153,7 +158,7 @@ SensorInfo parse_metadata(const std::string& json_text) {
     if (auto f = find({{si, "sensor_info.prod_line"}, {r, "prod_line"}}); f.value)
         info.prod_line = text(f);
     if (auto f = find({{si, "sensor_info.prod_sn"}, {r, "prod_sn"}}); f.value)
-        info.prod_sn = text(f);
+        info.prod_sn = id_text(f);
     if (auto f = find({{si, "sensor_info.build_rev"}, {r, "build_rev"}}); f.value)
         info.fw_rev = text(f);
     if (auto f = find({{si, "sensor_info.initialization_id"}, {r, "initialization_id"}}); f.value) {

@@ -1,0 +1,99 @@
+// Test helper: builds lidar packets of any profile from known pixel values (the decoder's inverse).
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include "persontrack/ouster/packet_format.h"
+
+namespace pt_test {
+
+using persontrack::ouster::LidarProfile;
+using persontrack::ouster::PacketFormat;
+
+// The value every test pixel gets, so a decoded scan can be checked pixel by pixel.
+inline uint32_t test_range(int frame, int row, int col) {
+    return uint32_t((frame * 7919 + row * 131 + col * 17) % 60000 + 8) & ~7u;  // RNG15 keeps 8 mm
+}
+inline uint8_t test_refl(int row, int col) { return uint8_t(row * 3 + col); }
+inline uint16_t test_nir(int row, int col) { return uint16_t((row * 5 + col) % 256) << 4; }
+inline uint16_t test_signal(int row, int col) { return uint16_t(row * 1000 + col); }
+
+template <typename T>
+void store(uint8_t* p, T v) {
+    std::memcpy(p, &v, sizeof v);
+}
+
+struct PacketSpec {
+    uint16_t frame_id = 0;
+    int first_col = 0;  // measurement id of column 0
+    uint32_t init_id = 0x123456;
+    uint32_t status = 1;  // every column's status
+    uint64_t timestamp0 = 1000000000ull;
+    bool with_crc = false;
+};
+
+inline std::vector<uint8_t> build_packet(const PacketFormat& pf, const PacketSpec& s) {
+    std::vector<uint8_t> b(pf.lidar_packet_size, 0);
+    const bool legacy = pf.profile == LidarProfile::Legacy;
+    if (!legacy) {
+        store<uint16_t>(&b[0], 1);
+        store<uint16_t>(&b[2], s.frame_id);
+        store<uint32_t>(&b[4], s.init_id & 0xffffff);
+        const uint64_t sn = 992137000142ull;
+        std::memcpy(&b[7], &sn, 5);
+    }
+    for (int i = 0; i < pf.columns_per_packet; ++i) {
+        uint8_t* col = &b[pf.packet_header_size + size_t(i) * pf.col_size];
+        const int m = s.first_col + i;
+        store<uint64_t>(col, s.timestamp0 + uint64_t(m) * 97656);
+        store<uint16_t>(col + 8, uint16_t(m));
+        if (legacy) {
+            store<uint16_t>(col + 10, s.frame_id);
+            store<uint32_t>(col + 12, uint32_t(m) * 88);
+            store<uint32_t>(col + pf.col_size - 4, s.status ? 0xffffffffu : 0u);
+        } else {
+            store<uint16_t>(col + 10, uint16_t(s.status));
+        }
+        for (int r = 0; r < pf.pixels_per_column; ++r) {
+            uint8_t* p = col + pf.col_header_size + size_t(r) * pf.channel_data_size;
+            const uint32_t range = test_range(s.frame_id, r, m);
+            switch (pf.profile) {
+                case LidarProfile::Legacy:
+                    store<uint32_t>(p, range);
+                    p[4] = test_refl(r, m);
+                    store<uint16_t>(p + 6, test_signal(r, m));
+                    store<uint16_t>(p + 8, test_nir(r, m));
+                    break;
+                case LidarProfile::RNG19_RFL8_SIG16_NIR16:
+                    store<uint32_t>(p, range);
+                    p[4] = test_refl(r, m);
+                    store<uint16_t>(p + 6, test_signal(r, m));
+                    store<uint16_t>(p + 8, test_nir(r, m));
+                    break;
+                case LidarProfile::RNG15_RFL8_NIR8:
+                    store<uint16_t>(p, uint16_t(range >> 3));
+                    p[2] = test_refl(r, m);
+                    p[3] = uint8_t(test_nir(r, m) >> 4);
+                    break;
+                case LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL:
+                    store<uint32_t>(p, range);
+                    p[3] = test_refl(r, m);
+                    store<uint32_t>(p + 4, range / 2);
+                    p[7] = uint8_t(test_refl(r, m) + 1);
+                    store<uint16_t>(p + 8, test_signal(r, m));
+                    store<uint16_t>(p + 10, uint16_t(test_signal(r, m) + 1));
+                    store<uint16_t>(p + 12, test_nir(r, m));
+                    break;
+            }
+        }
+    }
+    if (s.with_crc && !legacy) {
+        const uint64_t crc = persontrack::ouster::crc64(b.data(), b.size() - 8);
+        store<uint64_t>(&b[b.size() - 8], crc);
+    }
+    return b;
+}
+
+}  // namespace pt_test
