@@ -2,8 +2,10 @@
 // as the library, distinct exit codes and one-line errors for bad input.
 #include <sys/wait.h>
 
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -64,7 +66,60 @@ TEST_CASE("persontrack sim writes pcap, truth and metadata like the library", "[
     CHECK(bytes.compare(1, 3, "PNG") == 0);
     const auto past = run("render " + base + ".pcap --frame 9 --out " + png, dir);
     CHECK(past.code == kExitUsage);
-    CHECK(past.err.find("--frame 9") != std::string::npos);
+    CHECK(past.err.find("no frame_id 9 (3 scans, frames 0..2)") != std::string::npos);
+}
+
+TEST_CASE("persontrack dump of a simulated frame gives back the hit points", "[sim][cli]") {
+    // The issue's round trip through the user-facing tools: sim -> pcap -> dump (csv).
+    const auto dir = pt_test::scratch_dir("sim-cli-dump");
+    const std::string base = (dir / "n").string();
+    REQUIRE(run("sim " + pt_test::scenario_path("near-sensor") + " --frames 2 --out " + base +
+                    ".pcap --meta-out " + base + ".json",
+                dir)
+                .code == kExitOk);
+    sim::Simulator s(pt_test::scenario("near-sensor"), 1);
+    sim::SimFrame f;
+    s.frame(1, f);
+    const int w = s.info().columns_per_frame;
+    const auto& shift = s.info().pixel_shift_by_row;
+    for (const bool destagger : {false, true}) {
+        INFO("destagger " << destagger);
+        const std::string csv = (dir / "f.csv").string();
+        REQUIRE(run("dump " + base + ".pcap --frame 1 --format csv" +
+                        (destagger ? " --destagger" : "") + " > " + csv,
+                    dir)
+                    .code == kExitOk);
+        std::ifstream in(csv);
+        std::string line;
+        std::getline(in, line);
+        CHECK(line == "row,col,range_mm,reflectivity,signal,near_ir,x,y,z");
+        int rows = 0, bad = 0, returns = 0, close = 0;
+        while (std::getline(in, line)) {
+            int r, c;
+            unsigned range, refl, sig, nir;
+            double x, y, z;
+            ++rows;
+            if (std::sscanf(line.c_str(), "%d,%d,%u,%u,%u,%u,%lf,%lf,%lf", &r, &c, &range, &refl,
+                            &sig, &nir, &x, &y, &z) != 9 ||
+                r < 0 || r >= 32 || c < 0 || c >= w) {
+                ++bad;
+                continue;
+            }
+            // Destaggered column c holds staggered column c - shift[row].
+            const int sc = destagger ? ((c - shift[size_t(r)]) % w + w) % w : c;
+            const size_t i = size_t(r) * w + sc;
+            bad += range != f.scan.range[i] || refl != f.scan.reflectivity[i];
+            if (!range) continue;
+            ++returns;
+            const double e = std::hypot(x - f.hit_xyz[3 * i], y - f.hit_xyz[3 * i + 1],
+                                        z - f.hit_xyz[3 * i + 2]);
+            close += e < 0.06;  // about 5 sigma of the range noise
+        }
+        CHECK(bad == 0);
+        CHECK(rows == 32 * w);
+        CHECK(returns > 20000);
+        CHECK(close == returns);
+    }
 }
 
 TEST_CASE("persontrack sim reports bad scenarios with distinct exit codes", "[sim][cli]") {

@@ -18,7 +18,7 @@ namespace {
 
 struct RenderOptions {
     std::string input, meta, truth, out;
-    int frame = 0;
+    int frame = -1;  // pcap: frame_id (default the first scan); scenario: frame number
     uint64_t seed = 1;
     std::vector<double> extent{-1, 13, -7, 7};
     double px_per_m = 40;
@@ -76,8 +76,9 @@ int run_render(const RenderOptions& o) {
     try {
         if (ends_with(o.input, ".yaml") || ends_with(o.input, ".yml")) {
             sim::Simulator simulator(sim::load_scenario(o.input), o.seed);
-            if (o.frame >= simulator.frame_count()) {
-                std::cerr << "persontrack render: " << o.input << ": --frame " << o.frame
+            const int frame = std::max(0, o.frame);
+            if (frame >= simulator.frame_count()) {
+                std::cerr << "persontrack render: " << o.input << ": --frame " << frame
                           << " is past the last frame (" << simulator.frame_count() - 1 << ")\n";
                 return kExitUsage;
             }
@@ -87,7 +88,7 @@ int run_render(const RenderOptions& o) {
                     simulator.frame(i, f);
                     all_truth.push_back(f.truth);
                 }
-            simulator.frame(o.frame, f);
+            simulator.frame(frame, f);
             const auto lut = ouster::make_xyz_lut(simulator.info());
             ouster::cartesian(f.scan, lut, xyz);
             truth = f.truth;
@@ -100,10 +101,12 @@ int run_render(const RenderOptions& o) {
             const auto lut = ouster::make_xyz_lut(info);
             int seen = 0;
             bool found = false;
-            uint16_t frame_id = 0;
+            uint16_t frame_id = 0, first = 0, last = 0;
             io::CaptureCallbacks cb;
             cb.on_scan = [&](const ouster::LidarScan& scan) {
-                if (seen++ < o.frame) return true;
+                if (seen++ == 0) first = scan.frame_id;
+                last = scan.frame_id;
+                if (o.frame >= 0 && scan.frame_id != o.frame) return true;
                 ouster::cartesian(scan, lut, xyz);
                 frame_id = scan.frame_id;
                 found = true;
@@ -111,8 +114,8 @@ int run_render(const RenderOptions& o) {
             };
             io::decode_capture(o.input, info, cb);
             if (!found) {
-                std::cerr << "persontrack render: " << o.input << ": --frame " << o.frame
-                          << " not found (" << seen << " scans)\n";
+                std::cerr << "persontrack render: " << o.input << ": no frame_id " << o.frame
+                          << " (" << seen << " scans, frames " << first << ".." << last << ")\n";
                 return kExitUsage;
             }
             if (!o.truth.empty()) {
@@ -166,9 +169,10 @@ void add_render(CLI::App& app, int& exit_code) {
     cmd->add_option("input", o->input, "Capture (X.pcap) or scenario (X.yaml)")->required();
     cmd->add_option("--meta", o->meta, "Sensor metadata JSON (default: X.json beside X.pcap)");
     cmd->add_option("--truth", o->truth, "Simulator truth JSONL, matched by frame_id");
-    cmd->add_option("--frame", o->frame, "Scan number in the capture, from 0")
-        ->default_val(0)
-        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--frame", o->frame,
+                    "The sensor frame_id to draw (default: the first scan); for a scenario, the "
+                    "frame number")
+        ->check(CLI::Range(0, 65535));
     cmd->add_option("--out", o->out, "PNG file to write")->required();
     cmd->add_option("--seed", o->seed, "Noise seed when rendering a scenario")->default_val(1);
     cmd->add_option("--extent", o->extent, "View x0 x1 y0 y1 in sensor-frame metres")
