@@ -400,8 +400,14 @@ void Simulator::frame(int index, SimFrame& out) {
         if (mm == 0) continue;
         scan.range[i] = mm;
         const double sig = m.reflectivity * cosi * kSignalScale / std::max(r * r, 0.25);
-        scan.signal[i] = uint16_t(std::clamp(sig + std::sqrt(sig) * u_sig + 1.0, 1.0, 65535.0));
-        const double refl = m.reflectivity * (0.3 + 0.7 * cosi);
+        const double photons = sig + std::sqrt(sig) * u_sig;  // shot noise
+        if (photons < 3.0) {  // too faint to detect: dark surfaces far away or at grazing angles
+            scan.range[i] = 0;
+            continue;
+        }
+        scan.signal[i] = uint16_t(std::clamp(photons, 1.0, 65535.0));
+        // Calibrated reflectivity: albedo, a little incidence falloff, a few percent noise.
+        const double refl = m.reflectivity * (0.3 + 0.7 * cosi) * (1.0 + 0.05 * rng.normal());
         scan.reflectivity[i] =
             uint8_t(refl <= 1.0 ? std::clamp(std::lround(refl * 100.0), 1L, 100L)
                                 : std::clamp(100L + std::lround((refl - 1.0) * 20.0), 101L, 255L));

@@ -266,7 +266,7 @@ TEST_CASE("empty: nobody, a door swinging", "[sim][scenario]") {
     CHECK(hi - lo > 1.2);  // swings through most of its 80 degrees
 }
 
-TEST_CASE("non-person: a cart alone, then a person", "[sim][scenario]") {
+TEST_CASE("non-person: a cart and a chair alone, then a person", "[sim][scenario]") {
     const Run run = simulate("non-person", 5);
     bool cart_moved_alone = false, person_later = false;
     double x0 = run.truth.front().movers.at(0).x;
@@ -282,4 +282,11 @@ TEST_CASE("non-person: a cart alone, then a person", "[sim][scenario]") {
     }
     CHECK(cart_moved_alone);
     CHECK(person_later);
+    // The office chair rolls out from its desk between 9 s and 12 s.
+    const auto& chair0 = run.truth.front().movers.at(1);
+    const auto& chair1 = run.truth.back().movers.at(1);
+    CHECK(chair0.kind == "chair");
+    CHECK(chair0.pose == "still");
+    CHECK(chair0.visible);
+    CHECK(std::hypot(chair1.x - chair0.x, chair1.y - chair0.y) > 1.0);
 }

@@ -29,6 +29,11 @@ movers:
     path: [[2.5, 2.0], [10.0, 4.5], [10.0, 5.2]]
     speed: 0.6
     start_time: 2.0
+  - id: 102
+    kind: chair
+    path: [[6.5, 5.7], [6.2, 4.6]]
+    speed: 0.4
+    start_time: 9.0
 persons:
   - id: 1
     height: 1.76
