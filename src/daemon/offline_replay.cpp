@@ -174,7 +174,7 @@ ReplayStats run_offline_replay(const ReplayOptions& o, const ReplaySink& sink,
         ++st.lidar_packets;
         if (batcher.add(d.payload.data(), d.payload.size(), scan)) on_scan(scan, last_ts);
     }
-    if (!limit_reached() && batcher.flush(scan)) on_scan(scan, last_ts);
+    while (!limit_reached() && batcher.flush(scan)) on_scan(scan, last_ts);  // all in flight
     if (pending) process(*pending);
 
     st.pcap = reader->counters();

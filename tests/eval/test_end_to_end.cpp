@@ -92,6 +92,7 @@ TEST_CASE("e2e non-person: the cart never gets a confirmed track") {
     INFO(eval::metrics_text(m));
     CHECK(m.mover_false_tracks == 0);
     CHECK(m.mover_false_frames == 0);
+    CHECK(m.false_track_ids == 0);  // nor anywhere else: every confirmed track is on a person
     if (m.gt_visible > 0) check_person_targets(m);  // persons walking by must still be tracked
 }
 
