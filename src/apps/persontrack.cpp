@@ -12,10 +12,12 @@ int main(int argc, char** argv) {
     persontrack::cli::add_info(app, exit_code);
     persontrack::cli::add_digest(app, exit_code);
     persontrack::cli::add_dump(app, exit_code);
+    persontrack::cli::add_bench(app, exit_code);
     persontrack::cli::add_eval(app, exit_code);
     persontrack::cli::add_replay(app, exit_code);
     persontrack::cli::add_sim(app, exit_code);
     persontrack::cli::add_render(app, exit_code);
+    persontrack::cli::add_sensor_replay(app, exit_code);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -9,9 +9,11 @@ namespace persontrack::cli {
 void add_info(CLI::App& app, int& exit_code);
 void add_digest(CLI::App& app, int& exit_code);
 void add_dump(CLI::App& app, int& exit_code);
+void add_bench(CLI::App& app, int& exit_code);
 void add_eval(CLI::App& app, int& exit_code);
 void add_replay(CLI::App& app, int& exit_code);
 void add_sim(CLI::App& app, int& exit_code);
 void add_render(CLI::App& app, int& exit_code);
+void add_sensor_replay(CLI::App& app, int& exit_code);
 
 }  // namespace persontrack::cli

@@ -1,0 +1,255 @@
+// `persontrack bench`: per-stage timings of the pipeline over a capture or a simulated scenario,
+// optionally against the PCL baseline on the same full scans.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "persontrack/exit_codes.h"
+#include "persontrack/io/pcap_reader.h"
+#include "persontrack/io/pcap_scans.h"
+#include "persontrack/ouster/metadata.h"
+#include "persontrack/ouster/scan_batcher.h"
+#include "persontrack/ouster/xyz_lut.h"
+#include "persontrack/perception/pcl_baseline.h"
+#include "persontrack/perception/pipeline.h"
+#include "persontrack/sim/scenario.h"
+#include "persontrack/sim/simulator.h"
+
+namespace persontrack::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+struct BenchCliOptions {
+    std::string input, meta, preset = "default";
+    bool baseline = false, json = false;
+    int frames = -1;
+};
+
+struct Series {
+    std::vector<double> v;
+    double median() const { return quantile(0.5); }
+    double p99() const { return quantile(0.99); }
+    double quantile(double q) const {
+        if (v.empty()) return 0;
+        std::vector<double> s = v;
+        std::sort(s.begin(), s.end());
+        const size_t i = size_t(std::max(0.0, std::ceil(q * double(s.size())) - 1));
+        return s[std::min(i, s.size() - 1)];
+    }
+};
+
+// Feeds decoded scans to `each` with the decode time of each; returns false on bad input.
+using ScanSink = std::function<bool(const perception::ScanPoints&, double decode_ms)>;
+
+int feed_scenario(const BenchCliOptions& c, float& period, const ScanSink& each) {
+    sim::Simulator simulator(sim::load_scenario(c.input), 1);
+    const ouster::SensorInfo& info = simulator.info();
+    period = float(simulator.frame_period_s());
+    const ouster::XYZLut lut = ouster::make_xyz_lut(info);
+    const int n =
+        c.frames >= 0 ? std::min(c.frames, simulator.frame_count()) : simulator.frame_count();
+    sim::SimFrame f;
+    perception::ScanPoints points;
+    ouster::LidarScan scan;
+    for (int i = 0; i < n; ++i) {
+        simulator.frame(i, f);
+        const auto dgrams = simulator.datagrams(f);
+        // Decode as the daemon does: lidar packets -> scan batcher -> destaggered points.
+        const auto t0 = Clock::now();
+        ouster::ScanBatcher batcher(info);
+        bool got = false;
+        for (const auto& d : dgrams)
+            if (d.dst_port == info.udp_port_lidar)
+                got = batcher.add(d.payload.data(), d.payload.size(), scan) || got;
+        if (!got) got = batcher.flush(scan);
+        if (!got) continue;
+        perception::make_scan_points(scan, lut, info.pixel_shift_by_row, points);
+        if (!each(points, ms_since(t0))) break;
+    }
+    return kExitOk;
+}
+
+int feed_pcap(const BenchCliOptions& c, float& period, const ScanSink& each) {
+    const std::string meta = io::metadata_path_for(c.input, c.meta);
+    if (meta.empty()) {
+        std::cerr << "persontrack bench: " << c.input
+                  << ": no metadata (give --meta or put X.json beside X.pcap)\n";
+        return kExitNoInput;
+    }
+    const ouster::SensorInfo info = ouster::load_metadata(meta);
+    period = 1.f / float(std::max(info.frames_per_second, 1));
+    const ouster::XYZLut lut = ouster::make_xyz_lut(info);
+    // Packets are read into memory first so the decode time excludes file reading.
+    std::vector<std::vector<uint8_t>> packets;
+    io::PcapReader reader(c.input);
+    io::UdpDatagram d;
+    while (reader.next(d))
+        if (d.dst_port == info.udp_port_lidar) packets.push_back(std::move(d.payload));
+    ouster::ScanBatcher batcher(info);
+    ouster::LidarScan scan;
+    perception::ScanPoints points;
+    int emitted = 0;
+    auto t0 = Clock::now();
+    auto emit = [&]() {
+        perception::make_scan_points(scan, lut, info.pixel_shift_by_row, points);
+        ++emitted;
+        const bool more = each(points, ms_since(t0));
+        t0 = Clock::now();
+        return more && (c.frames < 0 || emitted < c.frames);
+    };
+    for (const auto& p : packets)
+        if (batcher.add(p.data(), p.size(), scan) && !emit()) return kExitOk;
+    if (batcher.flush(scan)) emit();
+    return kExitOk;
+}
+
+int run_bench(const BenchCliOptions& c) {
+    if (!std::filesystem::exists(c.input)) {
+        std::cerr << "persontrack bench: " << c.input << ": no such file\n";
+        return kExitNoInput;
+    }
+    perception::PipelineParams params;
+    try {
+        params = perception::preset_params(c.preset);
+    } catch (const std::exception& e) {
+        std::cerr << "persontrack bench: --preset: " << e.what() << "\n";
+        return kExitUsage;
+    }
+    const std::string ext = std::filesystem::path(c.input).extension().string();
+    const bool scenario = ext == ".yaml" || ext == ".yml";
+
+    std::unique_ptr<perception::Pipeline> pipe;
+    Series decode, voxelize, background, segmentation, classification, tracking, total, base;
+    double creation_ms = 0, calibration_ms = 0, wall_ms = 0;
+    int frames = 0, w = 0, h = 0;
+    auto each = [&](const perception::ScanPoints& s, double decode_ms) {
+        if (!pipe) pipe = std::make_unique<perception::Pipeline>(params);
+        w = s.w;
+        h = s.h;
+        const perception::FrameResult r = pipe->process(s);
+        ++frames;
+        wall_ms += decode_ms + r.timings.total;
+        if (frames == 1)
+            creation_ms = r.timings.background_build;
+        else if (r.timings.background_build > 0)
+            calibration_ms += r.timings.background_build;
+        else if (r.background_ready) {  // steady state only
+            decode.v.push_back(decode_ms);
+            voxelize.v.push_back(r.timings.voxelize);
+            background.v.push_back(r.timings.background);
+            segmentation.v.push_back(r.timings.segmentation);
+            classification.v.push_back(r.timings.classification);
+            tracking.v.push_back(r.timings.tracking);
+            total.v.push_back(r.timings.total);
+        }
+        if (c.baseline) {
+            const auto t0 = Clock::now();
+            perception::run_pcl_baseline(s);
+            base.v.push_back(ms_since(t0));
+        }
+        return true;
+    };
+    float period = 0.1f;
+    int rc = kExitOk;
+    try {
+        // The frame period must be known before the first scan; both feeders set it first.
+        auto each_with_period = [&](const perception::ScanPoints& s, double ms) {
+            if (!pipe) params.frame_period_s = period;
+            return each(s, ms);
+        };
+        rc = scenario ? feed_scenario(c, period, each_with_period)
+                      : feed_pcap(c, period, each_with_period);
+    } catch (const sim::ScenarioError& e) {
+        std::cerr << "persontrack bench: " << e.what() << "\n";
+        return kExitDataErr;
+    } catch (const ouster::MetadataError& e) {
+        std::cerr << "persontrack bench: " << e.what() << "\n";
+        return kExitDataErr;
+    } catch (const io::PcapError& e) {
+        std::cerr << "persontrack bench: " << e.what() << "\n";
+        return kExitDataErr;
+    }
+    if (rc != kExitOk) return rc;
+    if (frames == 0) {
+        std::cerr << "persontrack bench: " << c.input << ": no complete scan\n";
+        return kExitDataErr;
+    }
+    const double fps = wall_ms > 0 ? 1000.0 * frames / wall_ms : 0;
+    const double ratio = total.median() > 0 ? base.median() / total.median() : 0;
+    struct Row {
+        const char* name;
+        const Series* s;
+    };
+    const Row rows[] = {{"decode", &decode},
+                        {"voxelize", &voxelize},
+                        {"background", &background},
+                        {"segmentation", &segmentation},
+                        {"classification", &classification},
+                        {"tracking", &tracking}};
+    if (c.json) {
+        nlohmann::json j;
+        j["input"] = c.input;
+        j["preset"] = c.preset;
+        j["frames"] = frames;
+        j["steady_frames"] = total.v.size();
+        j["width"] = w;
+        j["height"] = h;
+        j["median_ms"] = total.median();
+        j["p99_ms"] = total.p99();
+        j["background_ms"] = creation_ms;
+        j["calibration_ms"] = calibration_ms;
+        j["fps"] = fps;
+        for (const auto& r : rows)
+            j["stages"][r.name] = {{"median_ms", r.s->median()}, {"p99_ms", r.s->p99()}};
+        if (c.baseline) {
+            j["baseline_median_ms"] = base.median();
+            j["baseline_p99_ms"] = base.p99();
+            j["ratio"] = ratio;
+        }
+        std::cout << j.dump() << "\n";
+        return kExitOk;
+    }
+    std::printf("bench %s: %d frames (%zu steady), %dx%d, preset %s\n", c.input.c_str(), frames,
+                total.v.size(), h, w, c.preset.c_str());
+    std::printf("  %-16s %10s %10s\n", "stage", "median_ms", "p99_ms");
+    for (const auto& r : rows)
+        std::printf("  %-16s %10.3f %10.3f\n", r.name, r.s->median(), r.s->p99());
+    std::printf("  %-16s %10.3f %10.3f\n", "pipeline", total.median(), total.p99());
+    std::printf("  background creation %.2f ms (first scan), calibration %.2f ms\n", creation_ms,
+                calibration_ms);
+    std::printf("  %.1f frames/s over the whole input (decode + pipeline)\n", fps);
+    if (c.baseline)
+        std::printf(
+            "  PCL baseline (VoxelGrid 0.1 m + EuclideanClusterExtraction 0.2 m): median "
+            "%.2f ms, p99 %.2f ms; ratio baseline/ours %.1fx\n",
+            base.median(), base.p99(), ratio);
+    return kExitOk;
+}
+
+}  // namespace
+
+void add_bench(CLI::App& app, int& exit_code) {
+    auto c = std::make_shared<BenchCliOptions>();
+    auto* cmd = app.add_subcommand("bench", "Per-stage pipeline timings on a capture or scenario");
+    cmd->add_option("input", c->input, "Capture (.pcap) or scenario (.yaml)")->required();
+    cmd->add_option("--meta", c->meta, "Sensor metadata JSON (default: X.json beside X.pcap)");
+    cmd->add_option("--preset", c->preset, "Pipeline preset: default or paper")
+        ->default_str("default");
+    cmd->add_option("--frames", c->frames, "Only the first N frames");
+    cmd->add_flag("--baseline", c->baseline, "Also time the PCL baseline on the same full scans");
+    cmd->add_flag("--json", c->json, "Print one JSON object instead of the table");
+    cmd->callback([c, &exit_code]() { exit_code = run_bench(*c); });
+}
+
+}  // namespace persontrack::cli
