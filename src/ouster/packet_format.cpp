@@ -111,24 +111,36 @@ uint32_t col_encoder(const PacketFormat& pf, const uint8_t* col) {
 
 namespace {
 
-// CRC-64/XZ: polynomial 0x42F0E1EBA9EA3693 reflected, init and xorout all ones.
-std::array<uint64_t, 256> make_crc_table() {
-    std::array<uint64_t, 256> t{};
-    const uint64_t poly = 0xC96C5795D7870F42ull;
-    for (uint64_t i = 0; i < 256; ++i) {
-        uint64_t c = i;
-        for (int k = 0; k < 8; ++k) c = (c & 1) ? (c >> 1) ^ poly : c >> 1;
-        t[i] = c;
+// CRC-64/XZ: polynomial 0x42F0E1EBA9EA3693 reflected, init and xorout all ones; slicing-by-8
+// tables so a 24 KB packet costs microseconds, not tens of them.
+struct CrcTables {
+    uint64_t t[8][256];
+    CrcTables() {
+        const uint64_t poly = 0xC96C5795D7870F42ull;
+        for (uint64_t i = 0; i < 256; ++i) {
+            uint64_t c = i;
+            for (int k = 0; k < 8; ++k) c = (c & 1) ? (c >> 1) ^ poly : c >> 1;
+            t[0][i] = c;
+        }
+        for (int k = 1; k < 8; ++k)
+            for (int i = 0; i < 256; ++i) t[k][i] = (t[k - 1][i] >> 8) ^ t[0][t[k - 1][i] & 0xff];
     }
-    return t;
-}
+};
 
 }  // namespace
 
 uint64_t crc64(const uint8_t* data, size_t size) {
-    static const std::array<uint64_t, 256> table = make_crc_table();
+    static const CrcTables tables;
+    const auto& t = tables.t;
     uint64_t crc = ~0ull;
-    for (size_t i = 0; i < size; ++i) crc = table[(crc ^ data[i]) & 0xff] ^ (crc >> 8);
+    size_t i = 0;
+    for (; i + 8 <= size; i += 8) {
+        crc ^= load<uint64_t>(data + i);
+        crc = t[7][crc & 0xff] ^ t[6][(crc >> 8) & 0xff] ^ t[5][(crc >> 16) & 0xff] ^
+              t[4][(crc >> 24) & 0xff] ^ t[3][(crc >> 32) & 0xff] ^ t[2][(crc >> 40) & 0xff] ^
+              t[1][(crc >> 48) & 0xff] ^ t[0][crc >> 56];
+    }
+    for (; i < size; ++i) crc = t[0][(crc ^ data[i]) & 0xff] ^ (crc >> 8);
     return ~crc;
 }
 

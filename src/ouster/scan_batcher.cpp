@@ -277,14 +277,17 @@ bool ScanBatcher::add(const uint8_t* packet, size_t size, LidarScan& out) {
         counters_.last_wrong_size = size;
         return false;
     }
-    if (pf_.profile != LidarProfile::Legacy) {
-        // FW 3.x ends packets with a CRC64, FW 2.x with filler: verify once one CRC matched.
+    if (pf_.profile != LidarProfile::Legacy && crc_misses_ < kCrcProbePackets) {
+        // FW 3.x ends packets with a CRC64, FW 2.x with filler: verify once one CRC matched;
+        // a stream whose first packets never match carries none, so stop computing it.
         if (packet_crc_ok(pf_, packet, size)) {
             ++counters_.crc_ok;
             check_crc_ = true;
         } else if (check_crc_) {
             ++counters_.bad_crc;
             return false;
+        } else {
+            ++crc_misses_;
         }
     }
     const LidarPacketHeader hdr = read_packet_header(pf_, packet);

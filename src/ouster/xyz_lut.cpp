@@ -48,41 +48,44 @@ XYZLut make_xyz_lut(const SensorInfo& info) {
             }
         }
     }
+    lut.direction_f.assign(lut.direction.begin(), lut.direction.end());
+    lut.offset_f.assign(lut.offset.begin(), lut.offset.end());
     return lut;
 }
 
 namespace {
 
 template <typename T>
-void cartesian_impl(const LidarScan& scan, const XYZLut& lut, std::vector<T>& xyz) {
+void cartesian_impl(const LidarScan& scan, const XYZLut& lut, const std::vector<T>& dir,
+                    const std::vector<T>& off, std::vector<T>& xyz) {
     const size_t n = size_t(lut.w) * lut.h;
     xyz.resize(n * 3);
-    if (scan.range.size() != n || lut.direction.size() != n * 3) {
+    if (scan.range.size() != n || dir.size() != n * 3 || off.size() != n * 3) {
         std::fill(xyz.begin(), xyz.end(), T(0));
         return;
     }
     const uint32_t* range = scan.range.data();
-    const double* d = lut.direction.data();
-    const double* o = lut.offset.data();
+    const T* d = dir.data();
+    const T* o = off.data();
     T* out = xyz.data();
     // Branch-free so the compiler vectorizes; a zero range masks the offset to the origin.
     for (size_t i = 0; i < n; ++i) {
-        const double r = double(range[i]);
-        const double m = range[i] != 0 ? 1.0 : 0.0;
-        out[3 * i + 0] = T((r * d[3 * i + 0] + o[3 * i + 0]) * m);
-        out[3 * i + 1] = T((r * d[3 * i + 1] + o[3 * i + 1]) * m);
-        out[3 * i + 2] = T((r * d[3 * i + 2] + o[3 * i + 2]) * m);
+        const T r = T(range[i]);
+        const T m = range[i] != 0 ? T(1) : T(0);
+        out[3 * i + 0] = (r * d[3 * i + 0] + o[3 * i + 0]) * m;
+        out[3 * i + 1] = (r * d[3 * i + 1] + o[3 * i + 1]) * m;
+        out[3 * i + 2] = (r * d[3 * i + 2] + o[3 * i + 2]) * m;
     }
 }
 
 }  // namespace
 
 void cartesian(const LidarScan& scan, const XYZLut& lut, std::vector<double>& xyz) {
-    cartesian_impl(scan, lut, xyz);
+    cartesian_impl(scan, lut, lut.direction, lut.offset, xyz);
 }
 
 void cartesian(const LidarScan& scan, const XYZLut& lut, std::vector<float>& xyz) {
-    cartesian_impl(scan, lut, xyz);
+    cartesian_impl(scan, lut, lut.direction_f, lut.offset_f, xyz);
 }
 
 }  // namespace persontrack::ouster

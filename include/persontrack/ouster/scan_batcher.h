@@ -49,6 +49,8 @@ public:
 
     // Packets of the next frame to wait for before emitting an unfinished scan (reordering).
     static constexpr int kReorderPackets = 2;
+    // Packets without a matching CRC64 before concluding the firmware sends none (FW < 3).
+    static constexpr int kCrcProbePackets = 16;
 
 private:
     // A scan being assembled: per column 0 = never seen, 1 = seen invalid, 2 = data written.
@@ -72,6 +74,7 @@ private:
     uint32_t init_id_ = 0;
     bool seen_packet_ = false;
     bool check_crc_ = false;
+    int crc_misses_ = 0;
 };
 
 }  // namespace persontrack::ouster

@@ -14,6 +14,9 @@ struct XYZLut {
     // Row-major [row * w + col] of the STAGGERED image, 3 values per pixel, metres.
     std::vector<double> direction;  // metres per metre of range
     std::vector<double> offset;     // metres
+    // The same in float, half the memory traffic for the float cartesian (error < 10 um at 100 m).
+    std::vector<float> direction_f;
+    std::vector<float> offset_f;
 };
 
 // Sensor frame (lidar_to_sensor_transform applied), as the SDK's make_xyz_lut(info, false).
