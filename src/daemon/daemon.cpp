@@ -1,0 +1,238 @@
+// Daemon lifecycle: metadata, sockets, threads up in order; down in reverse within ~1 s, with
+// TCP clients drained and closed cleanly.
+#include "persontrack/daemon/daemon.h"
+
+#include <spdlog/spdlog.h>
+
+#include <boost/asio/post.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <csignal>
+#include <filesystem>
+
+#include "daemon_state.h"
+#include "persontrack/daemon/metadata_source.h"
+#include "persontrack/daemon/offline_replay.h"
+#include "persontrack/daemon/systemd_notify.h"
+#include "persontrack/exit_codes.h"
+#include "persontrack/ouster/metadata.h"
+#include "persontrack/output/file_sink.h"
+#include "persontrack/output/udp_publisher.h"
+
+namespace persontrack::daemon {
+namespace {
+
+ouster::SensorInfo replay_metadata(const DaemonConfig& c, const std::string& pcap,
+                                   std::string& from) {
+    // The capture's own JSON wins (X.pcap -> X.json); else the configured file.
+    const std::string beside = metadata_beside(pcap);
+    from = std::filesystem::exists(beside) ? beside : c.sensor.metadata;
+    if (!std::filesystem::exists(from))
+        throw DaemonError(
+            pcap + ": no metadata (" + beside + " or sensor.metadata " + c.sensor.metadata + ")",
+            kExitNoInput);
+    try {
+        return ouster::load_metadata(from);
+    } catch (const std::exception& e) {
+        throw DaemonError(e.what(), kExitDataErr);
+    }
+}
+
+}  // namespace
+
+void Daemon::State::teardown() {
+    State& s = *this;
+    notify_stopping();
+
+    // Input first (nothing new arrives), then the worker, then drain and close TCP clients.
+    s.stopping = true;
+    s.queue.close();
+    boost::asio::post(s.io_in, [&s] {
+        if (s.lidar_rx) s.lidar_rx->close();
+        if (s.imu_rx) s.imu_rx->close();
+    });
+    s.io_in_work.reset();
+    if (s.input_thread.joinable()) s.input_thread.join();
+    if (s.refetch_thread.joinable()) s.refetch_thread.join();
+    if (s.worker_thread.joinable()) s.worker_thread.join();
+    if (s.tcp) {
+        s.tcp->shutdown();
+        for (int i = 0; i < 100 && s.tcp->counters().clients > 0; ++i)
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    s.io_out_work.reset();
+    s.io_out.stop();
+    if (s.output_thread.joinable()) s.output_thread.join();
+    s.lidar_rx.reset();
+    s.imu_rx.reset();
+    s.tcp.reset();
+    spdlog::info("stopped after {} frames", s.frames_processed.load());
+    {
+        std::lock_guard<std::mutex> lock(s.stop_mutex);
+        s.stopped = true;
+    }
+    s.stop_cv.notify_all();
+}
+
+Daemon::Daemon(DaemonConfig config, DaemonOptions options)
+    : state_(std::make_unique<State>(std::move(config), std::move(options))) {}
+
+Daemon::~Daemon() {
+    State& s = *state_;
+    stop();
+    if (s.running)
+        wait_stopped(5.0);  // run() on another thread tears down
+    else if (s.started_threads && !s.stopped)
+        s.teardown();
+}
+
+void Daemon::start() {
+    State& s = *state_;
+    if (s.started_threads) return;
+    if (!s.options.replay_path.empty()) {
+        if (!std::filesystem::exists(s.options.replay_path))
+            throw DaemonError(s.options.replay_path + ": no such file", kExitNoInput);
+        s.info = replay_metadata(s.config, s.options.replay_path, s.metadata_from);
+    } else {
+        try {
+            s.info = obtain_metadata(s.config.sensor, s.metadata_from);
+        } catch (const std::exception& e) {
+            throw DaemonError(std::string("metadata: ") + e.what(), kExitDataErr);
+        }
+    }
+    if (s.info.columns_per_frame <= 0 || s.info.pixels_per_column <= 0)
+        throw DaemonError(s.metadata_from + ": no usable lidar mode / pixels_per_column",
+                          kExitDataErr);
+    spdlog::info("sensor {} {} {} ({}), metadata from {}", s.info.prod_line, s.info.lidar_mode,
+                 ouster::to_string(s.info.udp_profile_lidar),
+                 s.info.timestamp_mode.empty() ? "timestamp mode unknown" : s.info.timestamp_mode,
+                 s.metadata_from);
+    s.version = daemon_version_line(s.info, s.config.pipeline.preset);
+
+    // Outputs first, so a bad destination or file fails before anything runs.
+    try {
+        output::UdpPublisher check({s.config.output.udp.destinations,
+                                    static_cast<size_t>(s.config.output.udp.max_datagram_bytes),
+                                    s.config.output.udp.multicast_ttl});
+    } catch (const std::exception& e) {
+        throw DaemonError(e.what(), kExitConfig);
+    }
+    if (!s.config.output.file.path.empty()) {
+        try {
+            output::FileSink check({s.config.output.file.path, s.config.output.file.max_bytes,
+                                    s.config.output.file.keep});
+        } catch (const std::exception& e) {
+            throw DaemonError("output.file.path " + std::string(e.what()), kExitCantCreat);
+        }
+    }
+    if (!s.config.output.tcp.listen.empty()) {
+        output::TcpServerOptions o;
+        o.listen = s.config.output.tcp.listen;
+        o.max_clients = s.config.output.tcp.max_clients;
+        o.queue_lines = static_cast<size_t>(s.config.output.tcp.queue_lines);
+        o.disconnect_dropped = static_cast<size_t>(s.config.output.tcp.disconnect_dropped);
+        try {
+            s.tcp = std::make_unique<output::TcpServer>(s.io_out, o, [&s] {
+                std::lock_guard<std::mutex> lock(s.version_mutex);
+                return s.version;
+            });
+        } catch (const std::exception& e) {
+            throw DaemonError(e.what(), kExitIoErr);
+        }
+        spdlog::info("track stream on tcp {} (port {})", o.listen, s.tcp->port());
+    }
+    s.start_input();  // throws DaemonError on a socket that cannot be bound
+    s.io_out_work.emplace(s.io_out.get_executor());
+    s.output_thread = std::thread([&s] { s.io_out.run(); });
+    s.worker_thread = std::thread([&s] {
+        try {
+            s.worker_loop();
+        } catch (const std::exception& e) {  // never expected; exit non-zero so systemd restarts
+            spdlog::critical("pipeline worker: {}", e.what());
+            std::lock_guard<std::mutex> lock(s.stop_mutex);
+            s.stop_requested = true;
+            s.stop_cv.notify_all();
+        }
+    });
+    s.started_threads = true;
+}
+
+int Daemon::run() {
+    State& s = *state_;
+    start();
+    s.running = true;
+    std::unique_ptr<boost::asio::signal_set> signals;
+    if (s.options.handle_signals) {
+        signals = std::make_unique<boost::asio::signal_set>(s.io_out, SIGINT, SIGTERM, SIGHUP);
+        std::function<void(const boost::system::error_code&, int)> on_signal;
+        on_signal = [this, &signals, &on_signal](const boost::system::error_code& ec, int sig) {
+            if (ec) return;
+            if (sig == SIGHUP) {
+                spdlog::info("SIGHUP: reloading");
+                reload();
+                signals->async_wait(on_signal);
+            } else {
+                spdlog::info("{}: stopping", sig == SIGTERM ? "SIGTERM" : "SIGINT");
+                stop();
+            }
+        };
+        signals->async_wait(on_signal);
+        notify_ready();  // sockets are bound and the threads run
+        {
+            std::unique_lock<std::mutex> lock(s.stop_mutex);
+            s.stop_cv.wait(lock, [&] { return s.stop_requested; });
+        }
+        boost::asio::post(s.io_out, [&signals] {
+            boost::system::error_code ignored;
+            signals->cancel(ignored);
+        });
+    } else {
+        notify_ready();
+        std::unique_lock<std::mutex> lock(s.stop_mutex);
+        s.stop_cv.wait(lock, [&] { return s.stop_requested; });
+    }
+    s.teardown();
+    return kExitOk;
+}
+
+void Daemon::stop() {
+    State& s = *state_;
+    std::lock_guard<std::mutex> lock(s.stop_mutex);
+    s.stop_requested = true;
+    s.stop_cv.notify_all();
+}
+
+bool Daemon::wait_stopped(double timeout_s) {
+    State& s = *state_;
+    std::unique_lock<std::mutex> lock(s.stop_mutex);
+    if (!s.started_threads) return true;
+    return s.stop_cv.wait_for(lock, std::chrono::duration<double>(timeout_s),
+                              [&] { return s.stopped; });
+}
+
+void Daemon::reload() { state_->reload_requested = true; }
+
+uint16_t Daemon::tcp_port() const { return state_->tcp ? state_->tcp->port() : 0; }
+uint16_t Daemon::lidar_port() const { return state_->lidar_rx ? state_->lidar_rx->port() : 0; }
+uint16_t Daemon::imu_port() const { return state_->imu_rx ? state_->imu_rx->port() : lidar_port(); }
+
+DaemonSnapshot Daemon::snapshot() const {
+    State& s = *state_;
+    const InputCounters in = s.input_counters();
+    DaemonSnapshot d;
+    d.lidar_packets = in.batcher.packets;
+    d.imu_packets = in.imu_packets;
+    d.filtered = in.filtered;
+    d.scans_complete = in.batcher.complete_scans;
+    d.scans_incomplete = in.batcher.incomplete_scans;
+    d.scans_dropped = s.queue.dropped();
+    const uint64_t cols = s.info.columns_per_packet > 0 ? s.info.columns_per_packet : 16;
+    d.lost_packets = (in.batcher.lost_columns + cols - 1) / cols;
+    d.late_packets = in.batcher.late_packets;
+    d.bad_packets = in.batcher.wrong_size + in.batcher.bad_crc;
+    d.frames_processed = s.frames_processed;
+    d.clients = s.tcp ? s.tcp->counters().clients.load() : 0;
+    d.replay_done = s.replay_done;
+    return d;
+}
+
+}  // namespace persontrack::daemon

@@ -1,0 +1,231 @@
+// The input thread: UDP sockets (or a paced capture) -> ScanBatcher -> newest-wins scan queue.
+// Nothing here waits for the pipeline or a client.
+#include <spdlog/spdlog.h>
+
+#include <boost/asio/post.hpp>
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "daemon_state.h"
+#include "persontrack/daemon/metadata_source.h"
+#include "persontrack/exit_codes.h"
+#include "persontrack/io/pcap_reader.h"
+#include "persontrack/ouster/imu_packet.h"
+
+namespace persontrack::daemon {
+namespace {
+
+int64_t steady_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(Steady::now().time_since_epoch())
+        .count();
+}
+
+uint64_t host_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::system_clock::now().time_since_epoch())
+        .count();
+}
+
+}  // namespace
+
+void Daemon::State::start_input() {
+    batcher = std::make_unique<ouster::ScanBatcher>(info);
+    batcher_generation = info_generation;
+    last_packet_ns = steady_ns();
+    if (!options.replay_path.empty()) {
+        input_thread = std::thread([this] { replay_loop(); });
+        return;
+    }
+    io::UdpReceiverOptions o;
+    o.bind = config.sensor.bind;
+    o.multicast_group = config.sensor.multicast_group;
+    o.source_filter = config.sensor.source_filter;
+    o.receive_buffer_bytes = config.sensor.receive_buffer_bytes;
+    o.port = config.sensor.lidar_port;
+    const bool shared_port =
+        config.sensor.lidar_port != 0 && config.sensor.lidar_port == config.sensor.imu_port;
+    try {
+        // One socket when both streams share a port: 48-byte datagrams are IMU packets.
+        lidar_rx = std::make_unique<io::UdpReceiver>(
+            io_in, o, [this, shared_port](const uint8_t* d, size_t n, uint64_t t) {
+                if (shared_port && n == ouster::kImuPacketSize)
+                    on_imu(d, n);
+                else
+                    on_lidar(d, n, t);
+            });
+        if (!shared_port) {
+            o.port = config.sensor.imu_port;
+            imu_rx = std::make_unique<io::UdpReceiver>(
+                io_in, o, [this](const uint8_t* d, size_t n, uint64_t) { on_imu(d, n); });
+        }
+    } catch (const std::exception& e) {
+        throw DaemonError(e.what(), kExitIoErr);
+    }
+    if (lidar_rx->receive_buffer_short())
+        spdlog::warn(
+            "receive buffer: asked for {} bytes, the kernel gave {}; raise net.core.rmem_max "
+            "(install systemd/99-persontrack.conf in /etc/sysctl.d) or packets may be lost",
+            config.sensor.receive_buffer_bytes, lidar_rx->receive_buffer_granted());
+    spdlog::info("receiving lidar on {}:{}, imu on {}:{}{}", config.sensor.bind, lidar_rx->port(),
+                 config.sensor.bind, imu_rx ? imu_rx->port() : lidar_rx->port(),
+                 config.sensor.multicast_group.empty()
+                     ? std::string()
+                     : " (multicast " + config.sensor.multicast_group + ")");
+    io_in_work.emplace(io_in.get_executor());
+    input_thread = std::thread([this] { io_in.run(); });
+}
+
+void Daemon::State::on_imu(const uint8_t* data, size_t size) {
+    const bool ok = ouster::parse_imu_packet(data, size).has_value();
+    std::lock_guard<std::mutex> lock(input_mutex);
+    ++(ok ? input.imu_packets : input.imu_bad);
+}
+
+void Daemon::State::on_lidar(const uint8_t* data, size_t size, uint64_t rx_ns) {
+    last_packet_ns = steady_ns();
+    const bool done = batcher->add(data, size, scratch);
+    const auto& c = batcher->counters();
+    if (done) {
+        ScanItem item;
+        item.scan = std::move(scratch);
+        item.complete_host_ns = rx_ns;
+        item.complete = Steady::now();
+        item.generation = batcher_generation;
+        queue.push(std::move(item));
+    }
+    if (c.wrong_size != seen_wrong_size) {
+        if (!mismatch_reported) {  // reported once; STATUS keeps counting
+            mismatch_reported = true;
+            const std::string msg = "metadata mismatch: lidar packet of " +
+                                    std::to_string(c.last_wrong_size) + " bytes does not fit " +
+                                    ouster::to_string(info.udp_profile_lidar) + " " +
+                                    std::to_string(info.pixels_per_column) + "x" +
+                                    std::to_string(info.columns_per_frame) + " (expected " +
+                                    std::to_string(batcher->format().lidar_packet_size) +
+                                    " bytes); check the metadata (" + metadata_from + ")";
+            spdlog::error("{}", msg);
+            post_error(msg);
+        }
+        seen_wrong_size = c.wrong_size;
+    }
+    if (c.init_id_changes != seen_init_changes) {
+        seen_init_changes = c.init_id_changes;
+        spdlog::warn("sensor restarted (init_id changed): resetting the background and tracks");
+        reset_requested = true;
+        if (!config.sensor.host.empty() && !refetching.exchange(true)) {
+            if (refetch_thread.joinable()) refetch_thread.join();
+            refetch_thread = std::thread([this] {
+                std::string from;
+                try {
+                    auto fresh = obtain_metadata(config.sensor, from);
+                    boost::asio::post(io_in, [this, fresh, from] {
+                        metadata_from = from;
+                        apply_new_info(fresh);
+                    });
+                } catch (const std::exception& e) {
+                    spdlog::error("metadata refetch after sensor restart: {}", e.what());
+                }
+                refetching = false;
+            });
+        }
+    }
+    publish_input_counters();
+}
+
+void Daemon::State::publish_input_counters() {
+    ouster::BatcherCounters sum = batcher_base;
+    const auto& c = batcher->counters();
+    sum.packets += c.packets;
+    sum.wrong_size += c.wrong_size;
+    sum.bad_crc += c.bad_crc;
+    sum.bad_measurement_id += c.bad_measurement_id;
+    sum.invalid_columns += c.invalid_columns;
+    sum.lost_columns += c.lost_columns;
+    sum.complete_scans += c.complete_scans;
+    sum.incomplete_scans += c.incomplete_scans;
+    sum.late_packets += c.late_packets;
+    sum.init_id_changes += c.init_id_changes;
+    sum.last_wrong_size = c.last_wrong_size ? c.last_wrong_size : sum.last_wrong_size;
+    const uint64_t filtered =
+        (lidar_rx ? lidar_rx->counters().filtered : 0) + (imu_rx ? imu_rx->counters().filtered : 0);
+    std::lock_guard<std::mutex> lock(input_mutex);
+    input.batcher = sum;
+    input.filtered = filtered;
+}
+
+void Daemon::State::replace_batcher(const ouster::SensorInfo& fresh) {
+    publish_input_counters();
+    {
+        std::lock_guard<std::mutex> lock(input_mutex);
+        batcher_base = input.batcher;
+    }
+    batcher = std::make_unique<ouster::ScanBatcher>(fresh);
+    seen_wrong_size = 0;
+    seen_init_changes = 0;
+}
+
+// On the input thread: a new description (sensor restart) replaces the batcher; the worker
+// picks the new geometry up by generation.
+void Daemon::State::apply_new_info(const ouster::SensorInfo& fresh) {
+    {
+        std::lock_guard<std::mutex> lock(info_mutex);
+        info = fresh;
+        ++info_generation;
+        batcher_generation = info_generation;
+    }
+    replace_batcher(fresh);
+    mismatch_reported = false;
+    spdlog::info("metadata reloaded from {}: {} {}", metadata_from, fresh.prod_line,
+                 fresh.lidar_mode);
+    std::lock_guard<std::mutex> lock(version_mutex);
+    version = daemon_version_line(fresh, config.pipeline.preset);
+}
+
+// Replay: the capture's packets at their capture pacing (times rate), through on_lidar like
+// live packets; the batcher restarts at each loop so repeated frame ids are not "late".
+void Daemon::State::replay_loop() {
+    const size_t lidar_size = batcher->format().lidar_packet_size;
+    do {
+        std::optional<io::PcapReader> reader;
+        try {
+            reader.emplace(options.replay_path);
+        } catch (const std::exception& e) {
+            spdlog::error("replay: {}", e.what());
+            break;
+        }
+        io::UdpDatagram d;
+        uint64_t first_ts = 0;
+        const auto t0 = Steady::now();
+        while (!stopping && reader->next(d)) {
+            if (first_ts == 0) first_ts = d.timestamp_ns;
+            if (options.replay_rate > 0 && d.timestamp_ns > first_ts) {
+                const auto due = t0 + std::chrono::nanoseconds(static_cast<int64_t>(
+                                          (d.timestamp_ns - first_ts) / options.replay_rate));
+                while (!stopping && Steady::now() < due)
+                    std::this_thread::sleep_until(
+                        std::min(due, Steady::now() + std::chrono::milliseconds(50)));
+            }
+            const bool lidar = d.dst_port == info.udp_port_lidar ||
+                               (d.dst_port != info.udp_port_imu && d.payload.size() == lidar_size);
+            if (lidar)
+                on_lidar(d.payload.data(), d.payload.size(), host_ns());
+            else if (d.payload.size() == ouster::kImuPacketSize)
+                on_imu(d.payload.data(), d.payload.size());
+        }
+        if (batcher->flush(scratch)) {
+            ScanItem item;
+            item.scan = std::move(scratch);
+            item.complete_host_ns = host_ns();
+            item.complete = Steady::now();
+            item.generation = batcher_generation;
+            queue.push(std::move(item));
+        }
+        publish_input_counters();
+        if (options.replay_loop && !stopping) replace_batcher(info);
+    } while (options.replay_loop && !stopping);
+    replay_done = true;
+    spdlog::info("replay of {} finished", options.replay_path);
+}
+
+}  // namespace persontrack::daemon

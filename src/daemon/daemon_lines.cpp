@@ -1,0 +1,63 @@
+// VERSION and STATUS lines: the shared formats of output/track_json.h plus the daemon's own
+// fields (timestamp mode, receive counters, pipeline timings), appended after them.
+#include <nlohmann/json.hpp>
+
+#include "daemon_state.h"
+#include "daemon_status.h"
+#include "persontrack/output/track_json.h"
+
+namespace persontrack::daemon {
+
+using Json = nlohmann::ordered_json;
+
+std::string daemon_version_line(const ouster::SensorInfo& info, const std::string& preset) {
+    output::VersionInfo v;
+    v.release = PERSONTRACK_VERSION_STRING;
+    v.sensor = info.prod_line;
+    v.lidar_mode = info.lidar_mode;
+    v.preset = preset;
+    Json j = Json::parse(output::version_line(v));
+    j["sensor_sn"] = info.prod_sn;
+    j["firmware"] = info.fw_rev;
+    j["udp_profile_lidar"] = ouster::to_string(info.udp_profile_lidar);
+    j["timestamp_mode"] = info.timestamp_mode.empty() ? "unknown" : info.timestamp_mode;
+    j["frame"] = "sensor";
+    return j.dump();
+}
+
+std::string daemon_status_line(const StatusInputs& s) {
+    const auto& b = s.input.batcher;
+    output::StatusCounters c;
+    c.host_time_ns = s.host_time_ns;
+    c.uptime_s = s.uptime_s;
+    c.packets = b.packets;
+    c.packets_dropped = b.wrong_size + b.bad_crc + b.late_packets;
+    c.lost_columns = b.lost_columns;
+    c.frames = b.complete_scans;
+    c.frames_processed = s.frames_processed;
+    c.frames_skipped = s.scans_dropped;
+    c.latency_ms_mean = s.latency_ms_mean;
+    c.latency_ms_max = s.latency_ms_max;
+    c.clients = s.clients;
+    c.clients_dropped_lines = s.clients_dropped_lines;
+    c.tracks = s.tracks;
+    c.background_ready = s.background_ready;
+    Json j = Json::parse(output::status_line(c));
+    const uint64_t cols =
+        s.columns_per_packet > 0 ? static_cast<uint64_t>(s.columns_per_packet) : 16;
+    j["packets_lost"] = (b.lost_columns + cols - 1) / cols;  // whole packets never received
+    j["packets_late"] = b.late_packets;
+    j["packets_bad"] = b.wrong_size + b.bad_crc;
+    j["packets_filtered"] = s.input.filtered;
+    j["imu_packets"] = s.input.imu_packets;
+    j["scans_complete"] = b.complete_scans;
+    j["scans_incomplete"] = b.incomplete_scans;
+    j["scans_dropped"] = s.scans_dropped;
+    j["pipeline_ms_median"] = std::round(s.pipeline_ms_median * 100) / 100;
+    j["pipeline_ms_max"] = std::round(s.pipeline_ms_max * 100) / 100;
+    j["timestamp_mode"] = s.timestamp_mode.empty() ? "unknown" : s.timestamp_mode;
+    j["source"] = s.source;
+    return j.dump();
+}
+
+}  // namespace persontrack::daemon

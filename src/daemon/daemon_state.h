@@ -1,0 +1,123 @@
+// Internal: everything the daemon's three threads share, and who may touch what.
+#pragma once
+
+#include <atomic>
+#include <boost/asio/executor_work_guard.hpp>
+#include <boost/asio/io_context.hpp>
+#include <chrono>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "persontrack/daemon/config.h"
+#include "persontrack/daemon/daemon.h"
+#include "persontrack/daemon/latest_queue.h"
+#include "persontrack/io/udp_receiver.h"
+#include "persontrack/ouster/lidar_scan.h"
+#include "persontrack/ouster/scan_batcher.h"
+#include "persontrack/ouster/sensor_info.h"
+#include "persontrack/output/tcp_server.h"
+
+namespace persontrack::daemon {
+
+using Steady = std::chrono::steady_clock;
+
+struct ScanItem {
+    ouster::LidarScan scan;
+    uint64_t complete_host_ns = 0;  // host time the last packet of the scan arrived
+    Steady::time_point complete;
+    uint64_t generation = 0;  // sensor-info generation the scan was decoded with
+};
+
+// Input-side counters, copied out under a mutex so the worker's STATUS sees a consistent set.
+struct InputCounters {
+    ouster::BatcherCounters batcher;
+    uint64_t imu_packets = 0, imu_bad = 0, other_packets = 0, filtered = 0, receive_errors = 0;
+};
+
+using WorkGuard = boost::asio::executor_work_guard<boost::asio::io_context::executor_type>;
+
+struct Daemon::State {
+    DaemonConfig config;
+    DaemonOptions options;
+    Steady::time_point started = Steady::now();
+
+    // Sensor description; replaced (generation + 1) after a sensor restart with new metadata.
+    std::mutex info_mutex;
+    ouster::SensorInfo info;
+    uint64_t info_generation = 0;
+    std::string metadata_from;
+
+    // Input thread: sockets or replay, and the batcher (only that thread touches it).
+    boost::asio::io_context io_in;
+    std::optional<WorkGuard> io_in_work;
+    std::thread input_thread;
+    std::unique_ptr<io::UdpReceiver> lidar_rx, imu_rx;
+    std::unique_ptr<ouster::ScanBatcher> batcher;
+    uint64_t batcher_generation = 0;
+    ouster::LidarScan scratch;
+    uint64_t seen_wrong_size = 0, seen_init_changes = 0;
+    bool mismatch_reported = false;
+    ouster::BatcherCounters batcher_base;  // counts of batchers replaced (replay loops, restarts)
+    std::thread refetch_thread;
+    std::atomic<bool> refetching{false};
+
+    std::mutex input_mutex;
+    InputCounters input;                     // guarded by input_mutex
+    std::atomic<int64_t> last_packet_ns{0};  // steady clock, for "no data" errors
+    std::atomic<bool> replay_done{false};
+
+    LatestQueue<ScanItem> queue;
+
+    // Worker thread: pipeline and the line outputs (UDP, file), STATUS/ERROR.
+    std::thread worker_thread;
+    std::atomic<bool> reload_requested{false};
+    std::atomic<bool> reset_requested{false};
+    std::mutex errors_mutex;
+    std::vector<std::string> pending_errors;  // from the input thread, sent by the worker
+    std::atomic<uint64_t> frames_processed{0};
+
+    // Output thread: TCP server and signals.
+    boost::asio::io_context io_out;
+    std::optional<WorkGuard> io_out_work;
+    std::thread output_thread;
+    std::unique_ptr<output::TcpServer> tcp;
+    std::mutex version_mutex;
+    std::string version;  // the VERSION line new clients get
+
+    std::atomic<bool> stopping{false};
+    std::mutex stop_mutex;
+    std::condition_variable stop_cv;
+    bool stop_requested = false;
+    bool stopped = false;
+    bool started_threads = false;
+    std::atomic<bool> running{false};  // run() owns the teardown
+
+    State(DaemonConfig c, DaemonOptions o)
+        : config(std::move(c)),
+          options(std::move(o)),
+          queue(static_cast<size_t>(config.sensor.scan_queue)) {}
+
+    void teardown();  // daemon.cpp: stop the threads in order, close clients
+    // daemon_input.cpp
+    void start_input();
+    void on_lidar(const uint8_t* data, size_t size, uint64_t host_ns);
+    void on_imu(const uint8_t* data, size_t size);
+    void replay_loop();
+    void apply_new_info(const ouster::SensorInfo& info);
+    void replace_batcher(const ouster::SensorInfo& info);
+    void publish_input_counters();
+    // daemon_worker.cpp
+    void worker_loop();
+    void post_error(const std::string& message);
+    InputCounters input_counters();
+};
+
+// daemon_lines.cpp: the VERSION line with the daemon's extra fields.
+std::string daemon_version_line(const ouster::SensorInfo& info, const std::string& preset);
+
+}  // namespace persontrack::daemon

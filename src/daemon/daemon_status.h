@@ -1,0 +1,50 @@
+// Internal: what a STATUS line is built from, and the per-period timing window.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "daemon_state.h"
+
+namespace persontrack::daemon {
+
+struct StatusInputs {
+    uint64_t host_time_ns = 0;
+    double uptime_s = 0;
+    InputCounters input;
+    uint64_t frames_processed = 0, scans_dropped = 0, clients_dropped_lines = 0;
+    double latency_ms_mean = 0, latency_ms_max = 0, pipeline_ms_median = 0, pipeline_ms_max = 0;
+    int clients = 0, tracks = 0, columns_per_packet = 16;
+    bool background_ready = false;
+    std::string timestamp_mode, source;
+};
+
+std::string daemon_status_line(const StatusInputs& inputs);
+
+// Samples of one STATUS period (a few dozen at 10-20 Hz): median and max when asked.
+class Window {
+public:
+    void add(double v) { values_.push_back(v); }
+    double median() const {
+        if (values_.empty()) return 0;
+        std::vector<double> v = values_;
+        std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+        return v[v.size() / 2];
+    }
+    double max() const {
+        return values_.empty() ? 0 : *std::max_element(values_.begin(), values_.end());
+    }
+    double mean() const {
+        double s = 0;
+        for (double x : values_) s += x;
+        return values_.empty() ? 0 : s / values_.size();
+    }
+    void clear() { values_.clear(); }
+
+private:
+    std::vector<double> values_;
+};
+
+}  // namespace persontrack::daemon
