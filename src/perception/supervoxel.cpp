@@ -141,23 +141,27 @@ void voxelize(const ScanPoints& scan, const ScanGeometry& geom, const VoxelParam
 }
 
 float estimate_floor_z(const VoxelSet& set, const VoxelParams& params) {
-    // Histogram of flat voxels below the sensor in 5 cm bins; the floor is the fullest bin.
-    constexpr float kBin = 0.05f, kLow = -6.f;
-    std::vector<int> hist(int(-kLow / kBin) + 1, 0);
+    // The floor is the lowest surface below the sensor with a real share of the returns: walls
+    // and legs end on it, nothing is below it. Far floor voxels are single-beam lines without a
+    // normal, so every voxel's points count, not only the flat ones.
+    (void)params;
+    constexpr float kBin = 0.05f, kLow = -6.f, kHigh = -0.3f;
+    std::vector<int> hist(size_t((kHigh - kLow) / kBin) + 1, 0);
     for (const auto& v : set.voxels) {
-        if (v.count < 3 || std::fabs(v.normal.z()) < params.ground_normal_z) continue;
-        if (v.mean.z() > -0.3f || v.mean.z() < kLow) continue;
-        hist[int((v.mean.z() - kLow) / kBin)] += v.count;
+        if (v.mean.z() >= kHigh || v.mean.z() < kLow) continue;
+        if (v.dims().z() > 0.1f) continue;  // a vertical piece, not a surface at one height
+        hist[size_t((v.mean.z() - kLow) / kBin)] += v.count;
     }
-    const auto it = std::max_element(hist.begin(), hist.end());
-    if (*it < 20) return std::numeric_limits<float>::quiet_NaN();
-    const int bin = int(it - hist.begin());
-    // Mean of the flat voxels around the peak bin refines the estimate below the bin size.
+    const int peak = *std::max_element(hist.begin(), hist.end());
+    if (peak < 30) return std::numeric_limits<float>::quiet_NaN();
+    size_t bin = 0;
+    while (bin < hist.size() && hist[bin] < std::max(30, peak / 5)) ++bin;
+    // Points-weighted mean height of the near-horizontal voxels around that bin.
     double s = 0, c = 0;
     for (const auto& v : set.voxels) {
-        if (v.count < 3 || std::fabs(v.normal.z()) < params.ground_normal_z) continue;
-        const int b = int((v.mean.z() - kLow) / kBin);
-        if (v.mean.z() >= kLow && std::abs(b - bin) <= 1) {
+        if (v.mean.z() >= kHigh || v.mean.z() < kLow || v.dims().z() > 0.1f) continue;
+        const long b = long((v.mean.z() - kLow) / kBin);
+        if (std::labs(b - long(bin)) <= 1) {
             s += double(v.mean.z()) * v.count;
             c += v.count;
         }
@@ -174,7 +178,9 @@ void mark_ground(VoxelSet& set, float floor_z, const VoxelParams& params) {
             continue;
         }
         const float h = v.mean.z() - floor_z;
-        v.ground = (flat && h < params.ground_max_height) || h < params.floor_band;
+        // Far floor voxels are one beam wide (no normal): flat by their own height span.
+        const bool level = flat || (v.normal.squaredNorm() == 0.f && v.dims().z() < 0.06f);
+        v.ground = (level && h < params.ground_max_height) || h < params.floor_band;
     }
 }
 
