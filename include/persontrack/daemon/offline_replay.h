@@ -33,7 +33,7 @@ struct ReplayOptions {
     bool zero_latency = false;  // write latency_ms 0, so two runs give byte-identical files
     int lidar_port = 0;         // 0: the metadata's udp_port_lidar, else any lidar-sized packet
     int64_t max_frames = -1;    // stop after this many scans (-1: all)
-    perception::PipelineParams params;
+    perception::PipelineParams params = perception::preset_params("default");
     bool frame_period_from_sensor = true;  // params.frame_period_s from the lidar mode
 };
 
