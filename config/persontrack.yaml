@@ -37,44 +37,135 @@ pipeline:
   # Seconds between scans (default 0.1). Leave it unset: it is then taken from the sensor's
   # lidar_mode (0.1 at 10 Hz, 0.05 at 20 Hz).
   # frame_period_s: 0.1
-  # Also report tentative (not yet confirmed) tracks in a "tentative" array.
-  report_tentative: false
+  # Every value below is the "default" preset's; they are commented out so that the preset
+  # chooses them. Uncomment a line to override that one value.
   voxel:
-    # Super-voxel radius r in metres: a voxel spans at most 2r.
-    radius: 0.2
-    # Minimum points of a moving voxel; sparser ones are dropped as noise.
-    min_points: 3
-    # Voxels whose |normal z| exceeds this near the floor are ground and removed.
-    ground_normal_z: 0.9
+    # m, r: a voxel holds points within r of its search point (<= 2r)
+    # radius: 0.2
+    # points, minimum density of a moving voxel (Alg. 2)
+    # min_points: 3
+    # m, returns closer than this (sensor mount, dust) are ignored
+    # min_range: 0.3
+    # |n_z| above this (near the floor) marks a ground voxel
+    # ground_normal_z: 0.9
+    # m above the estimated floor within which flat voxels are ground
+    # ground_max_height: 0.3
+    # m above the floor where any voxel is ground (noisy normals)
+    # floor_band: 0.06
   background:
-    # Scans after the first that refine the background model.
-    calibration_scans: 4
+    # scans after the first that refine the model (4.2.1)
+    # calibration_scans: 4
+    # points within radius_factor * r of a background voxel centre are static
+    # radius_factor: 2.0
+    # drop background voxels that the sensor now sees through
+    # retire_see_through: true
+    # m, range beyond a voxel's own range that counts as seen-through
+    # see_through_margin: 0.4
+    # share of a voxel's pixels seen through in one scan
+    # see_through_share: 0.6
+    # consecutive seen-through scans before the voxel is retired
+    # retire_scans: 5
+    # scans a moving voxel must stay put (no track near) to join the model, e.g. a wall revealed from a start-up shadow; 0 = never
+    # absorb_static_scans: 10
+    # m, range change per scan still counted as "put"
+    # absorb_tolerance: 0.05
+  segmentation:
+    # m added to w_D (eq. 4.1) so voxels separated by one beam gap link
+    # link_margin: 0.1
+    # beam spacings at the voxel's range also added to w_D
+    # link_gap_beams: 1.3
+    # m, cap of that beam-gap allowance (far, sparse voxels)
+    # link_max_gap: 0.4
+    # signal counts, floor of sqrt(w_I) (single-point voxels)
+    # intensity_min_sigma: 8.0
+    # reflectivity units, floor of sqrt(w_R)
+    # reflectivity_min_sigma: 4.0
+    # apply eq. 4.2
+    # use_intensity: true
+    # apply eq. 4.3
+    # use_reflectivity: true
   classifier:
-    # Shape voter: person-sized bounds in metres.
-    max_height: 2.3
-    min_height: 0.4
-    max_width: 1.8
-    # Normals voter: mean |n_x| or |n_y| above this votes background.
-    normals_share: 0.72
-    # Weights of the three voters.
-    shape_weight: 1.0
-    normals_weight: 1.0
-    shadow_weight: 1.0
+    # m, tallest person
+    # max_height: 2.3
+    # m, shortest upright (or chopped-by-FOV) person
+    # min_height: 1.0
+    # m, arms fully extended
+    # max_width: 1.8
+    # m, the short horizontal side of a person
+    # max_length: 1.0
+    # width may exceed height at most by this factor
+    # max_aspect: 1.2
+    # points, objects smaller than this vote background by shape
+    # min_points: 8
+    # m a person's lowest point may float above the lowest visible floor (0 = no check): lamps, shelves, treetops are no persons
+    # max_floor_gap: 0.6
+    # mean |n_x| or |n_y| share above this votes background
+    # normals_share: 0.72
+    # measure the share along the object's own wall axis
+    # normals_rotation_invariant: true
+    # m; with rotation invariance a coherent-normal object is a wall only if its voxel means also lie this close to one plane
+    # wall_plane_rms: 0.015
+    # run the shadow voter
+    # shadow: true
+    # share of an object's azimuth span inside a closer object's shadow
+    # shadow_overlap: 0.5
+    # deg widening the occluder's angular span
+    # shadow_margin_deg: 1.0
+    # vote weights
+    # shape_weight: 1.0
+    # vote weights
+    # normals_weight: 1.0
+    # vote weights
+    # shadow_weight: 1.0
   tracker:
-    # Person classifications needed to confirm a track ...
-    confirm_hits: 3
-    # ... within this many scans.
-    confirm_window: 3
-    # Maximum translation between scans in metres at 10 Hz (scaled by the frame period).
-    gate_m: 0.5
-    # A track dies after this many scans without a match.
-    max_missed: 20
-    # Past states kept per track.
-    history: 30
-    # Gate around a missed track's prediction for recovery, metres.
-    recover_gate_m: 0.5
-    # Radius of the predicted region of interest added around each track, metres.
-    roi_radius_m: 0.8
+    # Track Threshold: consecutive person classifications to confirm
+    # confirm_hits: 3
+    # scans a tentative track may take to reach it, then dropped
+    # confirm_window: 3
+    # m, max inter-scan translation at 10 Hz, scaled by frame period
+    # gate_m: 0.5
+    # scans without a person match before a track is deleted
+    # max_missed: 20
+    # past states kept per track
+    # history: 30
+    # m, gate around the constant-velocity prediction (Alg. 3)
+    # recover_gate_m: 0.5
+    # m, sphere around each predicted centre fed to movement detection Looser person conditions of recover by distance (Alg. 3, line 6).
+    # roi_radius_m: 0.8
+    # m
+    # recover_max_height: 2.4
+    # m
+    # recover_max_width: 2.0
+    # m
+    # recover_max_length: 1.5
+    # m
+    # recover_min_height: 0.3
+    #  Future-work options (thesis ch. 6), named; "paper" preset keeps the method as written.
+    # recover_min_points: 5
+    # "shift" (last shift), "history" (fit over kept states), "kalman"
+    # prediction: shift
+    # "gnn" (greedy nearest) or "hungarian" (global)
+    # assignment: gnn
+    # gate scales with (missed + 1), capped at 3x
+    # gate_grows_with_missed: false
+    # a recovered object also moves the track (damped)
+    # recover_updates_centre: false
+    # a missed track hidden behind something closer does not age
+    # coast_occluded: false
+    # scans a hidden track may coast on top of max_missed
+    # max_coast: 30
+    # m/s^2, process noise of the constant-velocity Kalman filter
+    # kalman_accel: 2.0
+    # m, measurement noise of a person centroid
+    # kalman_meas: 0.08
+  # also fill FrameResult::tentative
+  # report_tentative: false
+  # ROIs add points in front of the background only
+  # roi_skip_background_surface: true
+  # m a ROI point must lie in front of the background surface
+  # roi_surface_margin: 0.15
+  # fill FrameResult::debug (objects, voxels, votes, point labels)
+  # debug: false
 
 output:
   tcp:

@@ -58,6 +58,22 @@ Setter string_key(Get get) {
         [get](DaemonConfig& c, const YAML::Node& n, const Place& p) { get(c) = read_string(n, p); };
 }
 
+template <typename Get>
+Setter choice_key(Get get, std::vector<std::string> choices) {
+    return [get, choices](DaemonConfig& c, const YAML::Node& n, const Place& p) {
+        const std::string v = read_string(n, p);
+        std::string all;
+        for (const auto& ch : choices) {
+            if (v == ch) {
+                get(c) = v;
+                return;
+            }
+            all += (all.empty() ? "" : ", ") + ch;
+        }
+        p.fail("unknown value '" + v + "' (expected one of " + all + ")");
+    };
+}
+
 // pipeline.* (config_pipeline_keys.cpp, mirrors perception/params.h) and everything else.
 std::vector<Key> pipeline_keys();
 std::vector<Key> daemon_keys();
