@@ -86,7 +86,9 @@ int normals_vote(const Object& o, const VoxelSet& set, const ClassifierParams& p
     const float rms = plane_rms_of(o, set);
     if (plane_rms) *plane_rms = rms;
     // Persons seen from one side also show normals facing the sensor; a wall is also flat.
-    if (p.normals_rotation_invariant && rms > p.wall_plane_rms) s = std::min(s, p.normals_share);
+    const bool flat = (p.wall_plane_rms <= 0 || rms <= p.wall_plane_rms) &&
+                      (p.wall_flatness <= 0 || rms <= p.wall_flatness * std::max(o.width, 0.1f));
+    if (p.normals_rotation_invariant && !flat) s = std::min(s, p.normals_share);
     // A box seen across a corner shows two perpendicular walls: as wall-like as one wall.
     if (p.normals_rotation_invariant && used >= 4 && wsum > 0.7 * used) {
         const float box = float(std::hypot(c4, s4) / wsum);

@@ -51,9 +51,11 @@ struct ClassifierParams {
                                   // floor (0 = no check): lamps, shelves, treetops are no persons
     float normals_share = 0.72f;  // mean |n_x| or |n_y| share above this votes background
     bool normals_rotation_invariant = true;  // measure the share along the object's own wall axis
-    float wall_plane_rms = 0.015f;  // m; with rotation invariance a coherent-normal object is a
-                                    // wall only if its voxel means also lie this close to one plane
-    bool shadow = true;  // run the shadow voter
+    // With rotation invariance a coherent-normal object is a wall only if it is also flat: the RMS
+    // of its voxel means off their best plane is below both of these (0 disables one).
+    float wall_plane_rms = 0.05f;  // m, absolute
+    float wall_flatness = 0.012f;  // relative to the object's width (a person is ~0.03)
+    bool shadow = true;            // run the shadow voter
     float shadow_overlap =
         0.5f;  // share of an object's azimuth span inside a closer object's shadow
     float shadow_margin_deg = 1.0f;  // deg widening the occluder's angular span
