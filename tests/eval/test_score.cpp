@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -275,4 +276,44 @@ TEST_CASE("readers: files on disk; a missing file is a NoInputError") {
     CHECK(frames[0].sensor_time_ns == 1300000000ull);
     CHECK(frames[0].persons[0].y == 2.0);
     CHECK_THROWS_AS(read_tracks((dir / "absent.jsonl").string()), NoInputError);
+}
+
+TEST_CASE("readers: thousands of mutated lines give InputError or frames, never a crash") {
+    // Byte flips, cuts and insertions of a valid truth and tracks line: the only acceptable
+    // outcomes are parsed frames or a one-line InputError (what the CLI turns into exit 65).
+    const std::string truth = truth_line(7, {{1, 1.5, -2, 40}}, {{101, 3, 3}});
+    const std::string tracks = tracks_line(7, {{3, 1.4, -2}, {4, 0, 0, "coasting"}});
+    std::mt19937 rng(99);
+    const std::string junk = "{}[],:\"0123456789.-eE truefalsenull\\";
+    int parsed = 0, rejected = 0;
+    for (int i = 0; i < 3000; ++i) {
+        std::string s = (i % 2) ? truth : tracks;
+        const int edits = 1 + int(rng() % 4);
+        for (int e = 0; e < edits && !s.empty(); ++e) {
+            const size_t at = rng() % s.size();
+            switch (rng() % 3) {
+                case 0:
+                    s[at] = junk[rng() % junk.size()];
+                    break;
+                case 1:
+                    s.erase(at, 1 + rng() % 8);
+                    break;
+                default:
+                    s.insert(at, 1, junk[rng() % junk.size()]);
+                    break;
+            }
+        }
+        try {
+            if (i % 2)
+                parse_truth(s, "t");
+            else
+                parse_tracks(s, "k");
+            ++parsed;
+        } catch (const InputError& e) {
+            CHECK(std::string(e.what()).find('\n') == std::string::npos);
+            ++rejected;
+        }
+    }
+    CHECK(parsed + rejected == 3000);
+    CHECK(rejected > 0);
 }
