@@ -252,3 +252,68 @@ TEST_CASE("IMU packets show the mounting tilt", "[sim][imu]") {
     CHECK(ax / n == Approx(-std::sin(10 * M_PI / 180)).margin(0.005));
     CHECK(az / n == Approx(std::cos(10 * M_PI / 180)).margin(0.005));
 }
+
+TEST_CASE("frame ids wrap at 65536 and the decoder follows them", "[sim][roundtrip]") {
+    auto sc = sim::parse_scenario(
+        pt_test::one_person_yaml(", frame_id_start: 65534, lidar_mode: 512x20"));
+    sim::Simulator s(sc, 1);
+    ouster::ScanBatcher batcher(s.info());
+    std::vector<uint16_t> ids;
+    ouster::LidarScan out;
+    sim::SimFrame f;
+    for (int i = 0; i < 4; ++i) {
+        s.frame(i, f);
+        CHECK(f.truth.frame_id == uint16_t(65534 + i));
+        for (const auto& d : s.datagrams(f))
+            if (d.dst_port == s.info().udp_port_lidar &&
+                batcher.add(d.payload.data(), d.payload.size(), out))
+                ids.push_back(out.frame_id);
+    }
+    if (batcher.flush(out)) ids.push_back(out.frame_id);
+    CHECK(ids == std::vector<uint16_t>{65534, 65535, 0, 1});
+    CHECK(batcher.counters().late_packets == 0);
+    // 20 Hz: 50 ms between frames, columns 50 ms / 512 apart.
+    CHECK(f.scan.timestamp[1] - f.scan.timestamp[0] == 50000000 / 512);
+}
+
+TEST_CASE("a tilted mount: the floor seen in the scan lies across the IMU's gravity",
+          "[sim][imu]") {
+    // Gravity from the IMU packets and the floor from the decoded points must agree: every floor
+    // point sits 1.3 m below the sensor along the measured "up" direction.
+    auto sc = sim::parse_scenario(
+        "duration: 1\nsensor: {position: [3, 3.5], height: 1.3, pitch: 8, "
+        "roll: -4}\nroom: {size: [12, 7], height: 2.8}\n");
+    sim::Simulator s(sc, 1);
+    sim::SimFrame f;
+    s.frame(0, f);
+    double up[3] = {0, 0, 0};
+    for (const auto& d : s.datagrams(f))
+        if (d.dst_port == s.info().udp_port_imu) {
+            const auto smp = ouster::parse_imu_packet(d.payload.data(), d.payload.size());
+            for (int k = 0; k < 3; ++k) up[k] += smp->accel_g[k];
+        }
+    const double n = std::sqrt(up[0] * up[0] + up[1] * up[1] + up[2] * up[2]);
+    for (double& v : up) v /= n;
+    const auto dec = decode(s, f);
+    const auto lut = ouster::make_xyz_lut(s.info());
+    std::vector<double> xyz;
+    ouster::cartesian(dec, lut, xyz);
+    int floor = 0, ceiling = 0, below_floor = 0, above_floor = 0, below_ceiling = 0, returns = 0;
+    for (size_t i = 0; i < dec.range.size(); ++i) {
+        if (!dec.range[i]) continue;
+        ++returns;
+        const double h = xyz[3 * i] * up[0] + xyz[3 * i + 1] * up[1] + xyz[3 * i + 2] * up[2];
+        floor += std::abs(h + 1.3) < 0.04;
+        ceiling += std::abs(h - 1.5) < 0.02;
+        below_floor += h < -1.36;
+        above_floor += std::abs(h + 1.2) < 0.04;  // walls and furniture, same band width
+        below_ceiling += std::abs(h - 1.42) < 0.02;
+    }
+    // Sharp planes where the IMU says they are: a dense band at the floor, none beneath it.
+    CHECK(floor > returns / 10);
+    CHECK(floor > 5 * above_floor);
+    CHECK(below_floor < returns / 1000);
+    CHECK(ceiling > 2 * below_ceiling);
+    // Nose down 8 degrees: the sensor's +x points below the horizon.
+    CHECK(up[0] < -0.1);
+}
