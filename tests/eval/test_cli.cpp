@@ -20,6 +20,14 @@ using namespace persontrack;
 
 namespace {
 
+struct RemoveAtExit {
+    fs::path dir;
+    ~RemoveAtExit() {
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+    }
+};
+
 int sh(const std::string& cmd) {
     const int status =
         std::system((cmd + " 2>>" + (pt_test::scratch_dir("cli") / "stderr.txt").string()).c_str());
@@ -38,6 +46,7 @@ const fs::path& capture() {
     static fs::path pcap;
     if (!pcap.empty()) return pcap;
     const fs::path dir = pt_test::scratch_dir("cli");
+    static const RemoveAtExit cleanup{dir};
     pcap = dir / "walk.pcap";
     const auto yaml = pt_test::source_dir() / "tools" / "scenarios" / "baseline.yaml";
     REQUIRE(fs::exists(yaml));

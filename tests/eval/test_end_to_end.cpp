@@ -18,6 +18,14 @@ namespace {
 
 constexpr int kFrames = 150;  // 15 s at 10 Hz: long enough that start-up is a few % of it
 
+struct RemoveAtExit {
+    fs::path dir;
+    ~RemoveAtExit() {
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+    }
+};
+
 struct Capture {
     std::string pcap, truth, meta;
 };
@@ -32,6 +40,7 @@ const Capture& simulated(const std::string& name, int frames = kFrames) {
     INFO("scenario file " << yaml);
     REQUIRE(fs::exists(yaml));  // a missing scenario is a failure, never a skip
     const fs::path dir = pt_test::scratch_dir("e2e");
+    static const RemoveAtExit cleanup{dir};  // the captures are ~0.4 MB a frame
     Capture c{(dir / (name + ".pcap")).string(), (dir / (name + ".truth.jsonl")).string(),
               (dir / (name + ".json")).string()};
     sim::Simulator simulator(sim::load_scenario(yaml.string()), 1);
