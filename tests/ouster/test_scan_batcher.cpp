@@ -157,7 +157,7 @@ TEST_CASE("frame_id wrap-around") {
 
 // Proves a packet arriving slightly out of order across a frame boundary still lands in its
 // frame, and one arriving after its frame was emitted is counted late and dropped.
-TEST_CASE("reordered packets within the window are kept; later ones are late") {
+TEST_CASE("reordered packets within the window are kept and later ones are late") {
     Feed f(sensor(LidarProfile::RNG19_RFL8_SIG16_NIR16));
     auto a = frame_packets(f.b.format(), 100);
     auto b = frame_packets(f.b.format(), 101);
