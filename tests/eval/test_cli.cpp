@@ -58,7 +58,7 @@ const fs::path& capture() {
 
 }  // namespace
 
-TEST_CASE("cli replay writes one TRACKS line per frame, identically twice; eval scores it") {
+TEST_CASE("cli replay writes one TRACKS line per frame, identically twice - eval scores it") {
     const std::string bin = pt_test::persontrack_bin();
     const fs::path pcap = capture(), dir = pcap.parent_path();
     const auto a = dir / "a.jsonl", b = dir / "b.jsonl";
@@ -86,7 +86,7 @@ TEST_CASE("cli replay writes one TRACKS line per frame, identically twice; eval 
     CHECK(m["frequency"] == 1.0);
 }
 
-TEST_CASE("cli replay --preset paper and --set change the pipeline; bad keys are refused") {
+TEST_CASE("cli replay --preset paper and --set change the pipeline - bad keys are refused") {
     const std::string bin = pt_test::persontrack_bin();
     const fs::path pcap = capture(), dir = pcap.parent_path();
     CHECK(sh(bin + " replay " + pcap.string() + " -q --preset paper --frames 5 --out " +

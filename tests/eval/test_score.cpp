@@ -169,7 +169,7 @@ TEST_CASE("scorer: hidden persons are neither missed nor false") {
     CHECK(m.accuracy() == 1.0);
 }
 
-TEST_CASE("scorer: tracks on a mover are false tracks; tentative tracks are not scored") {
+TEST_CASE("scorer: tracks on a mover are false tracks - tentative tracks are not scored") {
     // The cart at (3,3) gets confirmed track 40 in frames 2-3 and tentative track 41 always.
     std::string truth, tracks;
     for (int f = 1; f <= 3; ++f) {
@@ -196,7 +196,7 @@ TEST_CASE("scorer: an empty scene with no tracks is perfect, with one track it i
     CHECK(bad.precision() == 0.0);
 }
 
-TEST_CASE("scorer: frequency counts processed frames; skipped frames are not scored") {
+TEST_CASE("scorer: frequency counts processed frames - skipped frames are not scored") {
     // 10 truth frames, the pipeline output 8 (frames 4 and 7 skipped) plus a stray frame 99
     // and a repeated frame 5, both ignored. Latencies 1..8 ms: median 4.5 ms.
     std::string truth, tracks;
@@ -266,7 +266,7 @@ TEST_CASE("readers: malformed lines give one-line errors naming file, line and f
     CHECK(parse_tracks("{\"class\":\"VERSION\"}\n{\"class\":\"STATUS\"}\n", "k").empty());
 }
 
-TEST_CASE("readers: files on disk; a missing file is a NoInputError") {
+TEST_CASE("readers: files on disk - a missing file is a NoInputError") {
     const auto dir = pt_test::scratch_dir("eval-readers");
     const auto path = (dir / "x.truth.jsonl").string();
     std::ofstream(path) << truth_line(3, {{1, 1, 2}});
