@@ -36,7 +36,7 @@ void encode_lidar_packet(const ouster::PacketFormat& pf, const ouster::LidarScan
         uint8_t* col = out + pf.packet_header_size + size_t(k) * pf.col_size;
         if (c >= w) continue;  // beyond the frame: left zero (status invalid)
         store<uint64_t>(col + 0, scan.timestamp[size_t(c)]);
-        store<uint16_t>(col + 8, scan.measurement_id[size_t(c)]);
+        store<uint16_t>(col + 8, uint16_t(c));  // also for columns without data (status 0)
         if (legacy) {
             store<uint16_t>(col + 10, scan.frame_id);
             store<uint32_t>(col + 12, scan.encoder_count[size_t(c)]);

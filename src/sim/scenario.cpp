@@ -69,8 +69,8 @@ struct Ctx {
 void parse_sensor(const Ctx& cx, const YAML::Node& n, SensorSpec& s) {
     cx.only(n, "sensor",
             {"metadata", "lidar_mode", "profile", "position", "height", "yaw", "pitch", "roll",
-             "range_noise", "min_range", "max_range", "dropout", "accel_noise_g", "gyro_noise_dps",
-             "frame_id_start", "time_start", "init_id", "prod_sn"});
+             "azimuth_window", "range_noise", "min_range", "max_range", "dropout", "accel_noise_g",
+             "gyro_noise_dps", "frame_id_start", "time_start", "init_id", "prod_sn"});
     cx.opt(n, "metadata", s.metadata, "sensor.");
     cx.opt(n, "lidar_mode", s.lidar_mode, "sensor.");
     cx.opt(n, "profile", s.profile, "sensor.");
@@ -79,6 +79,13 @@ void parse_sensor(const Ctx& cx, const YAML::Node& n, SensorSpec& s) {
     cx.opt(n, "yaw", s.yaw_deg, "sensor.");
     cx.opt(n, "pitch", s.pitch_deg, "sensor.");
     cx.opt(n, "roll", s.roll_deg, "sensor.");
+    if (n["azimuth_window"]) {
+        const P2 w = cx.p2(n["azimuth_window"], "sensor.azimuth_window");
+        if (w[0] < 0 || w[0] > 360 || w[1] < 0 || w[1] > 360 || w[0] == w[1])
+            cx.fail(n["azimuth_window"], "sensor.azimuth_window",
+                    "[from, to] in degrees 0..360, from != to");
+        s.azimuth_window = {w[0], w[1]};
+    }
     cx.opt(n, "range_noise", s.range_noise_m, "sensor.");
     cx.opt(n, "min_range", s.min_range_m, "sensor.");
     cx.opt(n, "max_range", s.max_range_m, "sensor.");

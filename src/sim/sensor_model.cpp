@@ -72,7 +72,15 @@ ouster::SensorInfo make_sensor_info(const SensorSpec& spec, const std::string& b
     info.columns_per_frame = w;
     info.frames_per_second = fps;
     info.lidar_mode = spec.lidar_mode;
-    info.column_window = {0, w - 1};
+    // Columns whose encoder angle (360 * column / w) lies in the azimuth window.
+    const auto& aw = spec.azimuth_window;
+    if (aw[0] == 0 && aw[1] == 360) {
+        info.column_window = {0, w - 1};
+    } else {
+        const int c0 = int(std::ceil(aw[0] * w / 360.0 - 1e-9)) % w;
+        const int c1 = (int(std::floor(aw[1] * w / 360.0 + 1e-9)) + w) % w;
+        info.column_window = {c0, c1};
+    }
     info.columns_per_packet = 16;
     if (spec.profile == "LEGACY") {
         info.udp_profile_lidar = ouster::LidarProfile::Legacy;

@@ -59,7 +59,8 @@ struct Simulator::State {
     std::vector<V3> ray_o, ray_d;    // room frame
     std::vector<V3> ray_os, ray_ds;  // sensor frame (for hit points)
     std::vector<uint16_t> ray_bin;
-    double col0_azimuth = 0;  // sensor-frame azimuth of column 0
+    std::vector<uint8_t> in_window;  // per column: inside the azimuth window
+    double col0_azimuth = 0;         // sensor-frame azimuth of column 0
     std::vector<Primitive> static_prims;
     std::vector<Group> static_groups;
     Bins static_bins;
@@ -119,6 +120,10 @@ void Simulator::State::setup() {
                      deg2rad(sc.sensor.roll_deg));
     pose_t = {sc.sensor.position[0], sc.sensor.position[1], sc.sensor.height};
 
+    in_window.assign(size_t(w), 0);
+    const int cw0 = info.column_window[0], cw1 = info.column_window[1];
+    for (int c = 0; c < w; ++c)
+        in_window[size_t(c)] = cw0 <= cw1 ? (c >= cw0 && c <= cw1) : (c >= cw0 || c <= cw1);
     const ouster::XYZLut lut = ouster::make_xyz_lut(info);
     const size_t n = size_t(w) * h;
     ray_o.resize(n);
@@ -383,6 +388,13 @@ void Simulator::frame(int index, SimFrame& out) {
         int material;
         uint32_t owner;
         V3 nrm;
+        if (!s.in_window[i % size_t(w)]) {  // outside the azimuth window: no data at all
+            scan.range[i] = 0;
+            scan.signal[i] = 0;
+            scan.reflectivity[i] = 0;
+            scan.near_ir[i] = 0;
+            continue;
+        }
         const bool hit = s.cast(i, t, material, owner, nrm);
         const Material& m = sc.materials[size_t(material)];
         const double u_drop = rng.uniform(), noise = rng.normal(), u_sig = rng.normal();
@@ -419,17 +431,28 @@ void Simulator::frame(int index, SimFrame& out) {
         out.hit_xyz[3 * i + 2] = float(q.z);
     }
     std::fill(scan.flags.begin(), scan.flags.end(), uint8_t(0));
+    int valid = 0;
     for (int c = 0; c < w; ++c) {
-        scan.timestamp[size_t(c)] = frame_ns + uint64_t(c) * s.period_ns / uint64_t(w);
-        scan.measurement_id[size_t(c)] = uint16_t(c);
-        scan.status[size_t(c)] = legacy ? 0xffffffffu : 0x1u;
-        scan.encoder_count[size_t(c)] = legacy ? uint32_t(uint64_t(c) * 90112 / uint64_t(w)) : 0;
+        const bool in = s.in_window[size_t(c)];
+        valid += in;
+        // Outside the window the decoder keeps nothing of a column (status 0), so neither do we.
+        scan.timestamp[size_t(c)] = in ? frame_ns + uint64_t(c) * s.period_ns / uint64_t(w) : 0;
+        scan.measurement_id[size_t(c)] = in ? uint16_t(c) : 0;
+        scan.status[size_t(c)] = !in ? 0 : legacy ? 0xffffffffu : 0x1u;
+        scan.encoder_count[size_t(c)] =
+            in && legacy ? uint32_t(uint64_t(c) * 90112 / uint64_t(w)) : 0;
     }
     scan.frame_id = out.truth.frame_id;
     scan.init_id = legacy ? 0 : s.info.init_id;
     scan.prod_sn = legacy ? 0 : std::strtoull(s.info.prod_sn.c_str(), nullptr, 10);
-    scan.packets = w / s.pf.columns_per_packet;
-    scan.valid_columns = w;
+    scan.packets = 0;
+    for (int c = 0; c < w; c += s.pf.columns_per_packet)
+        for (int k = c; k < std::min(w, c + s.pf.columns_per_packet); ++k)
+            if (s.in_window[size_t(k)]) {
+                ++scan.packets;
+                break;
+            }
+    scan.valid_columns = valid;
     out.index = index;
     for (auto& o : out.truth.persons) {
         o.points = s.counts[size_t(o.id)];
@@ -447,9 +470,14 @@ std::vector<io::UdpDatagram> Simulator::datagrams(const SimFrame& f) const {
     const auto packets = encode_lidar_packets(s.pf, f.scan);
     const int cpp = s.pf.columns_per_packet;
     for (size_t k = 0; k < packets.size(); ++k) {
+        bool any = false;  // the sensor sends no packet wholly outside the azimuth window
+        for (int c = int(k) * cpp; c < std::min(int(k + 1) * cpp, s.w); ++c)
+            any = any || s.in_window[size_t(c)];
+        if (!any) continue;
         io::UdpDatagram d;
-        const int last = std::min(int(k + 1) * cpp, s.w) - 1;
-        d.timestamp_ns = s.opt.host_epoch_ns + f.scan.timestamp[size_t(last)] + kLatencyNs;
+        const int last = std::min(int(k + 1) * cpp, s.w) - 1;  // sent once its last column is
+        d.timestamp_ns = s.opt.host_epoch_ns + s.start_ns + uint64_t(f.index) * s.period_ns +
+                         uint64_t(last) * s.period_ns / uint64_t(s.w) + kLatencyNs;
         d.src_ip = s.opt.src_ip;
         d.dst_ip = s.opt.dst_ip;
         d.src_port = uint16_t(s.info.udp_port_lidar);

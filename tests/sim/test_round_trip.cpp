@@ -317,3 +317,43 @@ TEST_CASE("a tilted mount: the floor seen in the scan lies across the IMU's grav
     // Nose down 8 degrees: the sensor's +x points below the horizon.
     CHECK(up[0] < -0.1);
 }
+
+TEST_CASE("an azimuth window keeps the front half and sends only its packets", "[sim][roundtrip]") {
+    auto sc = sim::parse_scenario(pt_test::one_person_yaml(", azimuth_window: [90, 270]"));
+    sim::Simulator s(sc, 1);
+    // Encoder 90..270 degrees = columns 256..768 of 1024: the half ahead of the sensor (+x).
+    REQUIRE(s.info().column_window == std::array<int, 2>{256, 768});
+    CHECK(ouster::parse_metadata(sim::metadata_json(s.info())).column_window ==
+          s.info().column_window);
+    sim::SimFrame f;
+    s.frame(0, f);
+    int lidar = 0;
+    for (const auto& d : s.datagrams(f)) lidar += d.dst_port == s.info().udp_port_lidar;
+    CHECK(lidar == 33);  // packets 16..48
+    CHECK(f.scan.valid_columns == 513);
+    // The decoder closes a windowed scan when the next frame's packets arrive.
+    ouster::ScanBatcher batcher(s.info());
+    ouster::LidarScan dec;
+    bool got = false;
+    sim::SimFrame next;
+    s.frame(1, next);
+    for (const auto* fr : {&f, &next})
+        for (const auto& d : s.datagrams(*fr))
+            if (!got && d.dst_port == s.info().udp_port_lidar)
+                got = batcher.add(d.payload.data(), d.payload.size(), dec);
+    REQUIRE(got);
+    CHECK(dec.frame_id == 0);
+    CHECK(dec.range == f.scan.range);
+    CHECK(dec.status == f.scan.status);
+    CHECK(dec.timestamp == f.scan.timestamp);
+    CHECK(dec.valid_columns == 513);
+    const auto lut = ouster::make_xyz_lut(s.info());
+    std::vector<double> xyz;
+    ouster::cartesian(dec, lut, xyz);
+    int behind = 0, ahead = 0;
+    for (size_t i = 0; i < dec.range.size(); ++i)
+        if (dec.range[i]) (xyz[3 * i] < -0.5 ? behind : ahead)++;
+    CHECK(behind == 0);
+    CHECK(ahead > 10000);
+    CHECK(f.truth.persons.at(0).visible);  // 4 m ahead
+}

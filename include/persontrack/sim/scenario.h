@@ -25,6 +25,9 @@ struct SensorSpec {
     P2 position{0.6, 3.5};                     // sensor base in room coordinates, metres
     double height = 1.3;                       // sensor frame origin above the floor, metres
     double yaw_deg = 0, pitch_deg = 0, roll_deg = 0;
+    // Ouster azimuth_window in encoder degrees [from, to] (may wrap); columns outside carry no
+    // data and packets wholly outside are not sent. [90, 270] is the half in front (+x).
+    std::array<double, 2> azimuth_window{0, 360};
     double range_noise_m = 0.011;  // 1-sigma, OS1 data sheet
     double min_range_m = 0.8;
     double max_range_m = 100.0;
