@@ -17,7 +17,11 @@ float wrap(float a) {
 }  // namespace
 
 int shape_vote(const Object& o, const ClassifierParams& p, const GroundContext& g) {
-    bool fits = o.points >= p.min_points && o.height >= p.min_height && o.height <= p.max_height &&
+    // An object reaching the lowest or highest beam is cut off by the field of view.
+    const bool clipped = o.el_min <= g.lowest_elevation + g.beam_step * 0.5f ||
+                         o.el_max >= g.highest_elevation - g.beam_step * 0.5f;
+    const float min_h = clipped ? std::min(p.min_height, p.min_height_clipped) : p.min_height;
+    bool fits = o.points >= p.min_points && o.height >= min_h && o.height <= p.max_height &&
                 o.width <= p.max_width && o.length <= p.max_length &&
                 o.width <= p.max_aspect * o.height;
     if (fits && p.max_floor_gap > 0 && !std::isnan(g.floor_z)) {

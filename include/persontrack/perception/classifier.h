@@ -14,6 +14,8 @@ namespace persontrack::perception {
 struct GroundContext {
     float floor_z = std::numeric_limits<float>::quiet_NaN();  // sensor frame, NaN if unknown
     float lowest_elevation = -0.4f;  // rad, lowest beam: nearer floor is out of view
+    float highest_elevation = 0.4f;  // rad, highest beam
+    float beam_step = 0.03f;         // rad, widest gap between beams
 };
 
 // Shape (4.4.2), always votes: +1 if height, width and length fit a person (and, if the floor is

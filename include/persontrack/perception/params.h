@@ -41,12 +41,13 @@ struct SegmentationParams {
 };
 
 struct ClassifierParams {
-    float max_height = 2.3f;      // m, tallest person
-    float min_height = 1.0f;      // m, shortest upright (or chopped-by-FOV) person
-    float max_width = 1.8f;       // m, arms fully extended
-    float max_length = 1.0f;      // m, the short horizontal side of a person
-    float max_aspect = 1.2f;      // width may exceed height at most by this factor
-    int min_points = 8;           // points, objects smaller than this vote background by shape
+    float max_height = 2.3f;          // m, tallest person
+    float min_height = 1.0f;          // m, shortest upright person
+    float min_height_clipped = 0.5f;  // m, the same for a person cut off by the field of view
+    float max_width = 1.8f;           // m, arms fully extended
+    float max_length = 1.0f;          // m, the short horizontal side of a person
+    float max_aspect = 1.2f;          // width may exceed height at most by this factor
+    int min_points = 8;               // points, objects smaller than this vote background by shape
     float max_floor_gap = 0.6f;   // m a person's lowest point may float above the lowest visible
                                   // floor (0 = no check): lamps, shelves, treetops are no persons
     float normals_share = 0.72f;  // mean |n_x| or |n_y| share above this votes background
