@@ -201,7 +201,9 @@ void DigestBuilder::add_scan(const LidarScan& s) {
     j["TIMESTAMP"] = md5_of(s.timestamp);
     j["STATUS"] = md5_of(std::vector<uint64_t>(s.status.begin(), s.status.end()));
     j["MEASUREMENT_ID"] = md5_of(s.measurement_id);
-    j["ENCODER_COUNT"] = md5_of(s.encoder_count);
+    // The SDK casts the per-column headers of a frame to u64 (checked against its digests).
+    j["ENCODER_COUNT"] =
+        md5_of(std::vector<uint64_t>(s.encoder_count.begin(), s.encoder_count.end()));
     for (const std::string& f : scan_field_names(pf_.profile)) {
         if (f == "RANGE") j[f] = md5_of(s.range);
         if (f == "RANGE2") j[f] = md5_of(s.range2);

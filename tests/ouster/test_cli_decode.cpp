@@ -37,8 +37,8 @@ std::string sample(const std::string& name) { return (pt_test::samples_dir() / n
 
 }  // namespace
 
-// Proves `persontrack digest` prints the SDK's digest: parsed and compared key by key with
-// each *_digest.json (all but the scans' ENCODER_COUNT, which the SDK's check skips too).
+// Proves `persontrack digest` prints the SDK's digest: parsed and compared with each
+// *_digest.json, every key (the SDK files' own key order varies, so not as text).
 TEST_CASE("persontrack digest matches every SDK digest file") {
     PT_REQUIRE_SAMPLES();
     for (const char* base :
@@ -51,8 +51,6 @@ TEST_CASE("persontrack digest matches every SDK digest file") {
         auto ours = nlohmann::json::parse(r.out);
         std::ifstream in(sample(std::string(base) + "_digest.json"));
         auto sdk = nlohmann::json::parse(in);
-        ours["scans"][0].erase("ENCODER_COUNT");
-        sdk["scans"][0].erase("ENCODER_COUNT");
         CHECK(ours["packet_hash"] == sdk["packet_hash"]);
         CHECK(ours["scans"][0] == sdk["scans"][0]);
     }

@@ -66,7 +66,8 @@ const char* kReferenceCaptures[] = {"OS-1-32-G_v2.1.1_1024x10", "OS-2-32-U0_v2.0
 }  // namespace
 
 // Proves packet parsing (every field of every profile) and scan batching equal the SDK's: the
-// md5 of each field over all packets, and of each field of the first scan, match its digest.
+// md5 of each field over all packets, and of each field of the first scan, match its digest
+// (every key, ENCODER_COUNT included, although the SDK's own check skips that one).
 TEST_CASE("digest equals the SDK digest for all five captures") {
     PT_REQUIRE_SAMPLES();
     for (const char* base : kDigestCaptures) {
@@ -83,7 +84,6 @@ TEST_CASE("digest equals the SDK digest for all five captures") {
             CHECK(ours["packet_hash"].size() == sdk["packet_hash"].size());
             REQUIRE(ours["scans"].size() >= 1);
             for (const auto& [key, value] : sdk["scans"][0].items()) {
-                if (key == "ENCODER_COUNT") continue;  // the SDK's own check skips it
                 INFO(base << " scans[0]." << key);
                 REQUIRE(ours["scans"][0].contains(key));
                 CHECK(ours["scans"][0][key].get<std::string>() == value.get<std::string>());
