@@ -60,6 +60,21 @@ std::string metrics_json(const Metrics& m, int indent) {
     return j.dump(indent);
 }
 
+std::string events_jsonl(const Metrics& m) {
+    std::string out;
+    for (const auto& e : m.events) {
+        nlohmann::ordered_json j;
+        j["frame_id"] = e.frame_id;
+        j["kind"] = e.kind;
+        j["person"] = e.person;
+        j["track"] = e.track;
+        j["x"] = std::round(e.x * 1000) / 1000;
+        j["y"] = std::round(e.y * 1000) / 1000;
+        out += j.dump() + "\n";
+    }
+    return out;
+}
+
 std::string metrics_text(const Metrics& m) {
     char buf[1024];
     std::string out;

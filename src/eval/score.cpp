@@ -108,6 +108,9 @@ Metrics score(const std::vector<TruthFrame>& truth, const std::vector<TrackFrame
         }
         const TruthFrame& gt = *it->second;
         ++m.processed_frames;
+        auto note = [&](const char* kind, int person, int64_t track, double x, double y) {
+            if (params.record_events) m.events.push_back({gt.frame_id, kind, person, track, x, y});
+        };
         latencies.push_back(tf.latency_ms);
 
         std::vector<const TrackObject*> trk;
@@ -164,6 +167,7 @@ Metrics score(const std::vector<TruthFrame>& truth, const std::vector<TrackFrame
             if (last != last_track.end() && last->second != trk[r]->id) {
                 ++ps.id_switches;
                 ++m.id_switches;
+                note("IDSW", ppl[c].id, trk[r]->id, ppl[c].x, ppl[c].y);
             }
             last_track[ppl[c].id] = trk[r]->id;
             if (vis[c]) {
@@ -179,14 +183,17 @@ Metrics score(const std::vector<TruthFrame>& truth, const std::vector<TrackFrame
         for (int c = 0; c < C; ++c) {
             if (!vis[c] || track_of_person[c] >= 0) continue;
             ++m.fn;
+            note("FN", ppl[c].id, 0, ppl[c].x, ppl[c].y);
             if (prev_visible_matched.count(ppl[c].id)) {
                 ++m.track_losses;
                 ++persons[ppl[c].id].losses;
+                note("LOSS", ppl[c].id, 0, ppl[c].x, ppl[c].y);
             }
         }
         for (int r = 0; r < R; ++r) {
             if (pairs.count(trk[r]->id)) continue;
             ++m.fp;
+            note("FP", 0, trk[r]->id, trk[r]->x, trk[r]->y);
             for (const auto& mv : gt.movers) {
                 if (bev(trk[r]->x, trk[r]->y, mv.x, mv.y) <= params.gate_m) {
                     ++m.mover_false_frames;

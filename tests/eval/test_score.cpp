@@ -1,4 +1,5 @@
 // The scorer on hand-made truth/track files whose metrics are worked out by hand in comments.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <fstream>
@@ -108,6 +109,26 @@ TEST_CASE("scorer: a miss, a track loss, an ID switch and a false track, counted
     CHECK(m.persons[1].id_switches == 1);
     CHECK(m.persons[1].losses == 1);
     CHECK(m.persons[0].id_switches == 0);
+
+    // The same errors as events, in frame order, with where they happened.
+    ScoreParams p;
+    p.record_events = true;
+    const Metrics e = score(parse_truth(truth, "t"), parse_tracks(tracks, "k"), p);
+    REQUIRE(e.events.size() == 4);
+    CHECK(e.events[0].kind == "FP");
+    CHECK(e.events[0].frame_id == 2);
+    CHECK(e.events[0].track == 99);
+    CHECK(e.events[0].x == 10.0);
+    CHECK(e.events[1].kind == "FN");
+    CHECK(e.events[1].frame_id == 4);
+    CHECK(e.events[1].person == 2);
+    CHECK(e.events[2].kind == "LOSS");
+    CHECK(e.events[3].kind == "IDSW");
+    CHECK(e.events[3].frame_id == 5);
+    CHECK(e.events[3].track == 21);
+    CHECK(m.events.empty());  // not recorded unless asked
+    const std::string lines = events_jsonl(e);
+    CHECK(std::count(lines.begin(), lines.end(), '\n') == 4);
 }
 
 TEST_CASE("scorer: the 0.5 m gate is in the ground plane only") {

@@ -35,6 +35,7 @@ struct ScoreParams {
     double gate_m = 0.5;
     int min_points = 20;
     bool count_coasting = true;
+    bool record_events = false;  // fill Metrics::events (for `eval --events`)
 };
 
 struct PersonScore {
@@ -47,6 +48,15 @@ struct PersonScore {
     int64_t first_visible_frame = -1;  // index into the scored frames, -1 if never
     int64_t first_match_frame = -1;
     double recall() const { return visible ? double(matched) / visible : 1.0; }
+};
+
+// One scoring error, to find where a run goes wrong.
+struct ScoreEvent {
+    uint32_t frame_id = 0;
+    std::string kind;     // "FP", "FN", "IDSW", "LOSS"
+    int person = 0;       // truth person id (0 for FP)
+    int64_t track = 0;    // track id (0 for FN/LOSS)
+    double x = 0, y = 0;  // where: the track (FP) or the person
 };
 
 struct Metrics {
@@ -69,6 +79,7 @@ struct Metrics {
     double latency_median_ms = 0, latency_max_ms = 0;
     double fps = 0;  // from truth sensor times (0 when unknown)
     std::vector<PersonScore> persons;
+    std::vector<ScoreEvent> events;  // only with ScoreParams::record_events
 
     double accuracy() const;
     double precision() const;
@@ -85,5 +96,7 @@ Metrics score(const std::vector<TruthFrame>& truth, const std::vector<TrackFrame
 // One JSON object (pretty with indent >= 0) and a short human-readable report.
 std::string metrics_json(const Metrics& m, int indent = -1);
 std::string metrics_text(const Metrics& m);
+// One JSON line per event.
+std::string events_jsonl(const Metrics& m);
 
 }  // namespace persontrack::eval

@@ -1,4 +1,5 @@
 // `persontrack eval`: scores a TRACKS stream against simulator truth (see eval/metrics.h).
+#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -14,12 +15,14 @@ struct EvalOptions {
     bool json = false;
     eval::ScoreParams params;
     bool no_coasting = false;
+    std::string events;
 };
 
 int run_eval(const EvalOptions& o) {
     try {
         eval::ScoreParams p = o.params;
         p.count_coasting = !o.no_coasting;
+        p.record_events = !o.events.empty();
         const auto truth = eval::read_truth(o.truth);
         const auto tracks = eval::read_tracks(o.tracks);
         if (truth.empty()) {
@@ -27,6 +30,14 @@ int run_eval(const EvalOptions& o) {
             return kExitDataErr;
         }
         const eval::Metrics m = eval::score(truth, tracks, p);
+        if (!o.events.empty()) {
+            std::ofstream f(o.events, std::ios::binary | std::ios::trunc);
+            f << eval::events_jsonl(m);
+            if (!f.flush()) {
+                std::cerr << "persontrack eval: " << o.events << ": cannot write\n";
+                return kExitCantCreat;
+            }
+        }
         std::cout << (o.json ? eval::metrics_json(m) + "\n" : eval::metrics_text(m));
         return kExitOk;
     } catch (const eval::NoInputError& e) {
@@ -58,6 +69,8 @@ void add_eval(CLI::App& app, int& exit_code) {
         ->check(CLI::NonNegativeNumber);
     cmd->add_flag("--no-coasting", o->no_coasting,
                   "Score only confirmed tracks, not coasting ones");
+    cmd->add_option("--events", o->events,
+                    "Write every FP, FN, ID switch and loss as JSON lines to this file");
     cmd->callback([o, &exit_code] { exit_code = run_eval(*o); });
 }
 
