@@ -168,6 +168,12 @@ void ScanBatcher::start(Slot& slot, uint16_t frame_id, const LidarPacketHeader& 
     slot.received = 0;
     slot.packets_seen = 0;
     slot.active = true;
+    if (started_any_) {  // frame ids that never came between this scan and the previous one
+        const int gap = int16_t(uint16_t(frame_id - last_started_)) - 1;
+        if (gap > 0) counters_.missed_frames += uint64_t(gap);
+    }
+    started_any_ = true;
+    last_started_ = frame_id;
     s.frame_id = frame_id;
     s.init_id = hdr.init_id;
     s.prod_sn = hdr.prod_sn;
@@ -300,6 +306,18 @@ bool ScanBatcher::add(const uint8_t* packet, size_t size, LidarScan& out) {
         discard(slot_[0]);
         discard(slot_[1]);
         emitted_any_ = false;
+        started_any_ = false;
+    } else if (slot_[0].active || emitted_any_) {
+        // Far behind what we have: a restart whose packets carry no init_id (LEGACY), else
+        // every later frame would be dropped as late until the ids caught up (minutes).
+        const uint16_t ref = slot_[0].active ? slot_[0].scan.frame_id : last_emitted_frame_;
+        if (int16_t(uint16_t(frame - ref)) < -kRestartFrames) {
+            ++counters_.frame_id_resets;
+            discard(slot_[0]);
+            discard(slot_[1]);
+            emitted_any_ = false;
+            started_any_ = false;
+        }
     }
     seen_packet_ = true;
     init_id_ = hdr.init_id;

@@ -27,6 +27,8 @@ struct BatcherCounters {
     uint64_t unfinished_at_end = 0;  // flush(): the capture ended inside this scan; not emitted
     uint64_t discarded_scans = 0;    // partial scans dropped (init_id change, stale by 2+ frames)
     size_t last_wrong_size = 0;      // size of the last wrong-size packet, for the error message
+    uint64_t missed_frames = 0;      // frame ids jumped over between scans (silence, burst loss)
+    uint64_t frame_id_resets = 0;    // restarts seen as a frame id far behind (LEGACY: no init_id)
 };
 
 // One plain line when packets did not fit the metadata, e.g. "1200 packets had 8448 bytes but the
@@ -51,6 +53,8 @@ public:
     static constexpr int kReorderPackets = 2;
     // Packets without a matching CRC64 before concluding the firmware sends none (FW < 3).
     static constexpr int kCrcProbePackets = 16;
+    // A frame id this many frames behind the open/last scan is a sensor restart, not lateness.
+    static constexpr int kRestartFrames = 10;
 
 private:
     // A scan being assembled: per column 0 = never seen, 1 = seen invalid, 2 = data written.
@@ -75,6 +79,8 @@ private:
     bool seen_packet_ = false;
     bool check_crc_ = false;
     int crc_misses_ = 0;
+    bool started_any_ = false;  // a scan was started since the last restart
+    uint16_t last_started_ = 0;  // frame id of the last scan started, to count missed frames
 };
 
 }  // namespace persontrack::ouster
