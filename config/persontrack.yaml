@@ -178,6 +178,8 @@ output:
     queue_lines: 256
     # A client that lost this many lines in a row is disconnected.
     disconnect_dropped: 1000
+    # Kernel send buffer per client (SO_SNDBUF); with queue_lines it bounds memory per client.
+    send_buffer_bytes: 262144
   udp:
     # Datagram destinations, unicast or multicast: ["192.0.2.10:7601", "[ff02::1]:7601"].
     destinations: []

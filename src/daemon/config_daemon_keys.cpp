@@ -82,6 +82,8 @@ std::vector<Key> daemon_keys() {
         {"output.tcp.queue_lines", int_key(PT_FIELD(output.tcp.queue_lines), 1, 100000)},
         {"output.tcp.disconnect_dropped",
          int_key(PT_FIELD(output.tcp.disconnect_dropped), 1, 100000000)},
+        {"output.tcp.send_buffer_bytes",
+         int_key(PT_FIELD(output.tcp.send_buffer_bytes), 4096, 1 << 28)},
         {"output.udp.destinations",
          [](DaemonConfig& c, const YAML::Node& n, const Place& p) {
              auto list = read_string_list(n, p);

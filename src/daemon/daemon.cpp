@@ -130,6 +130,7 @@ void Daemon::start() {
         o.max_clients = s.config.output.tcp.max_clients;
         o.queue_lines = static_cast<size_t>(s.config.output.tcp.queue_lines);
         o.disconnect_dropped = static_cast<size_t>(s.config.output.tcp.disconnect_dropped);
+        o.send_buffer_bytes = s.config.output.tcp.send_buffer_bytes;
         try {
             s.tcp = std::make_unique<output::TcpServer>(s.io_out, o, [&s] {
                 std::lock_guard<std::mutex> lock(s.version_mutex);

@@ -35,6 +35,7 @@ struct TcpConfig {
     int max_clients = 16;
     int queue_lines = 256;          // per-client queue; beyond it lines are dropped for that client
     int disconnect_dropped = 1000;  // a client that lost this many lines in a row is closed
+    int send_buffer_bytes = 262144;  // SO_SNDBUF per client: bounds kernel memory per client
 };
 
 struct UdpConfig {
