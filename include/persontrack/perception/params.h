@@ -76,10 +76,12 @@ struct TrackerParams {
     float recover_min_height = 0.3f;                                                       // m
     int recover_min_points = 5;
     // Future-work options (thesis ch. 6), named; "paper" preset keeps the method as written.
-    std::string prediction =
-        "shift";  // "shift" (last shift), "history" (fit over kept states), "kalman"
-    std::string assignment = "gnn";       // "gnn" (greedy nearest) or "hungarian" (global)
-    bool gate_grows_with_missed = false;  // gate scales with (missed + 1), capped at 3x
+    // Defaults measured best on the scenario suite (hungarian + growing gate; kalman and
+    // occlusion coasting measured worse there): prediction "shift" (last shift), "history" (fit
+    // over the kept states) or "kalman"; assignment "gnn" (greedy nearest) or "hungarian".
+    std::string prediction = "shift";
+    std::string assignment = "hungarian";
+    bool gate_grows_with_missed = true;   // gate scales with (missed + 1), capped at 3x
     bool recover_updates_centre = false;  // a recovered object also moves the track (damped)
     bool coast_occluded = false;  // a missed track hidden behind something closer does not age
     int max_coast = 30;           // scans a hidden track may coast on top of max_missed
