@@ -15,6 +15,7 @@ double r4(double v) { return std::isfinite(v) ? std::round(v * 1e4) / 1e4 : 0.0;
 std::string metrics_json(const Metrics& m, int indent) {
     nlohmann::ordered_json j;
     j["accuracy"] = r4(m.accuracy());
+    j["table_accuracy"] = r4(m.table_accuracy());
     j["precision"] = r4(m.precision());
     j["recall"] = r4(m.recall());
     j["f1"] = r4(m.f1());
@@ -78,22 +79,22 @@ std::string events_jsonl(const Metrics& m) {
 std::string metrics_text(const Metrics& m) {
     char buf[1024];
     std::string out;
-    std::snprintf(buf, sizeof buf,
-                  "frames      %lld truth, %lld processed (frequency %.2f%%, %.2f Hz)\n"
-                  "accuracy    %.2f%%   precision %.2f%%   recall %.2f%%   F1 %.2f%%\n"
-                  "MOTA        %.4f   MOTP %.3f m   ID switches %lld   track losses %lld\n"
-                  "counts      TP %lld  FP %lld  FN %lld  hidden matches %lld  GT %lld visible "
-                  "/ %lld present\n"
-                  "tracks      %lld ids, %lld never on a person, %lld on a mover (%lld frames)\n"
-                  "latency     median %.2f ms, max %.2f ms\n",
-                  (long long)m.truth_frames, (long long)m.processed_frames, 100 * m.frequency(),
-                  m.frequency() * m.fps, 100 * m.accuracy(), 100 * m.precision(), 100 * m.recall(),
-                  100 * m.f1(), m.mota(), m.motp(), (long long)m.id_switches,
-                  (long long)m.track_losses, (long long)m.tp, (long long)m.fp, (long long)m.fn,
-                  (long long)m.hidden_matches, (long long)m.gt_visible, (long long)m.gt_present,
-                  (long long)m.track_ids, (long long)m.false_track_ids,
-                  (long long)m.mover_false_tracks, (long long)m.mover_false_frames,
-                  m.latency_median_ms, m.latency_max_ms);
+    std::snprintf(
+        buf, sizeof buf,
+        "frames      %lld truth, %lld processed (frequency %.2f%%, %.2f Hz)\n"
+        "accuracy    %.2f%% (TP/(TP+FP+FN) %.2f%%)   precision %.2f%%   recall %.2f%%   F1 %.2f%%\n"
+        "MOTA        %.4f   MOTP %.3f m   ID switches %lld   track losses %lld\n"
+        "counts      TP %lld  FP %lld  FN %lld  hidden matches %lld  GT %lld visible "
+        "/ %lld present\n"
+        "tracks      %lld ids, %lld never on a person, %lld on a mover (%lld frames)\n"
+        "latency     median %.2f ms, max %.2f ms\n",
+        (long long)m.truth_frames, (long long)m.processed_frames, 100 * m.frequency(),
+        m.frequency() * m.fps, 100 * m.accuracy(), 100 * m.table_accuracy(), 100 * m.precision(),
+        100 * m.recall(), 100 * m.f1(), m.mota(), m.motp(), (long long)m.id_switches,
+        (long long)m.track_losses, (long long)m.tp, (long long)m.fp, (long long)m.fn,
+        (long long)m.hidden_matches, (long long)m.gt_visible, (long long)m.gt_present,
+        (long long)m.track_ids, (long long)m.false_track_ids, (long long)m.mover_false_tracks,
+        (long long)m.mover_false_frames, m.latency_median_ms, m.latency_max_ms);
     out += buf;
     for (const auto& p : m.persons) {
         std::snprintf(buf, sizeof buf,

@@ -53,7 +53,8 @@ double ratio(double num, double den, double if_empty) { return den > 0 ? num / d
 
 }  // namespace
 
-double Metrics::accuracy() const { return ratio(double(tp), double(tp + fp + fn), 1.0); }
+double Metrics::accuracy() const { return ratio(double(tp), double(gt_visible), 1.0); }
+double Metrics::table_accuracy() const { return ratio(double(tp), double(tp + fp + fn), 1.0); }
 double Metrics::precision() const { return ratio(double(tp), double(tp + fp), 1.0); }
 double Metrics::recall() const { return ratio(double(tp), double(tp + fn), 1.0); }
 double Metrics::f1() const {

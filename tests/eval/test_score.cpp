@@ -95,7 +95,8 @@ TEST_CASE("scorer: a miss, a track loss, an ID switch and a false track, counted
     CHECK(m.track_losses == 1);
     CHECK(m.precision() == Approx(11.0 / 12));
     CHECK(m.recall() == Approx(11.0 / 12));
-    CHECK(m.accuracy() == Approx(11.0 / 13));  // TP / (TP + FP + FN), as the thesis's tables
+    CHECK(m.accuracy() == Approx(11.0 / 12));        // TP / GT (eq. 5.1)
+    CHECK(m.table_accuracy() == Approx(11.0 / 13));  // TP / (TP + FP + FN), as the thesis's tables
     CHECK(m.f1() == Approx(11.0 / 12));
     CHECK(m.mota() == Approx(1.0 - 3.0 / 12));            // (FN + FP + IDSW) / GT
     CHECK(m.motp() == Approx((6 * 0.1 + 5 * 0.2) / 11));  // mean matched distance

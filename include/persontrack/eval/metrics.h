@@ -11,9 +11,9 @@
 // - TP: track matched to a visible person. FN: visible person unmatched. FP: track matched to
 //   no person. A track matched to a hidden person is neither (it is not wrong to keep tracking
 //   an occluded person).
-// - accuracy = TP/(TP+FP+FN): the thesis's eq. 5.1 TP/GT_person, whose GT_person evidently
-//   counts TP+FP+FN: every row of its Table 5.1 satisfies 1/A = 1/P + 1/R - 1 (e.g. 81.42 from
-//   P 92.21, R 87.44). Table 5.2's rows do not fit any single formula.
+// - accuracy = TP/GT (visible person-frames), as eq. 5.1, DESIGN.md and issue 5 define it.
+// - table_accuracy = TP/(TP+FP+FN): what the thesis's Table 5.1 actually computed: every row
+//   satisfies 1/A = 1/P + 1/R - 1 (e.g. 81.42 from P 92.21, R 87.44); reported for comparison.
 // - precision = TP/(TP+FP), recall = TP/(TP+FN), F1 = 2PR/(P+R).
 // - MOTA = 1 - (FN + FP + IDSW)/GT_visible; MOTP = mean ground-plane distance of TP matches (m).
 // - ID switch: a person matched to a different track id than at its previous match.
@@ -82,6 +82,7 @@ struct Metrics {
     std::vector<ScoreEvent> events;  // only with ScoreParams::record_events
 
     double accuracy() const;
+    double table_accuracy() const;
     double precision() const;
     double recall() const;
     double f1() const;
