@@ -44,6 +44,9 @@ struct Pipeline::State {
     std::vector<float> prev_range;      // last scan's ranges, for the static-point counters
     std::vector<uint8_t> static_scans;  // per pixel: scans it has been moving but unchanged
 
+    bool have_frame_id = false;  // last_frame_id is the previous scan's
+    uint16_t last_frame_id = 0;
+
     explicit State(const PipelineParams& p) : params(p), tracker(p.tracker, p.frame_period_s) {}
 
     void forget() {
@@ -54,6 +57,7 @@ struct Pipeline::State {
         prev_range.clear();
         static_scans.clear();
         geom = ScanGeometry{};
+        have_frame_id = false;
     }
 
     // 4.2.1: the first scan is voxelized, segmented and classified in full; persons stay out.
@@ -357,6 +361,10 @@ FrameResult Pipeline::process(const ScanPoints& scan) {
         s.classify_objects(out, false);  // 4.4
         if (s.phase == Phase::Calibrate) s.calibrate_background(scan, out);
     }
+    // Scans that never reached us (packet loss, a silent sensor) are missed scans for tracking.
+    if (s.have_frame_id) s.tracker.skip_scans(int(uint16_t(scan.frame_id - s.last_frame_id)) - 1);
+    s.have_frame_id = true;
+    s.last_frame_id = scan.frame_id;
     s.track(scan, out);          // 4.5, predicting the ROIs of the next scan
     s.absorb_static(scan, out);  // adaptive background: what stays put and is no person joins
 

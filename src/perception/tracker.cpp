@@ -30,6 +30,24 @@ void Tracker::reset() {
     scan_ = 0;
 }
 
+bool Tracker::eliminated(const Track& t) const {
+    if (!t.confirmed) return t.hits + (p_.confirm_window - t.scans) < p_.confirm_hits;
+    return t.missed >= p_.max_missed;
+}
+
+void Tracker::skip_scans(int n) {
+    if (n <= 0 || n >= 32768) return;  // none skipped, or ids went backwards (restart)
+    scan_ += n;
+    for (Track& t : tracks_) {
+        t.scans += n;
+        t.missed += n;
+        t.coasting = false;
+    }
+    tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
+                                 [&](const Track& t) { return eliminated(t); }),
+                  tracks_.end());
+}
+
 float Tracker::gate_for(const Track& t) const {
     float g = p_.gate_m * period_ / kReferencePeriod;
     if (p_.gate_grows_with_missed) g *= float(std::min(t.missed + 1, 3));
@@ -212,12 +230,7 @@ void Tracker::update(const std::vector<Object>& objects, const OcclusionQuery& o
     }
     // Elimination: unconfirmed tracks that can no longer reach the threshold, lost tracks.
     tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
-                                 [&](const Track& t) {
-                                     if (!t.confirmed)
-                                         return t.hits + (p_.confirm_window - t.scans) <
-                                                p_.confirm_hits;
-                                     return t.missed >= p_.max_missed;
-                                 }),
+                                 [&](const Track& t) { return eliminated(t); }),
                   tracks_.end());
     // Track creation: a person object no track took (and no track already sits on).
     for (int oi : persons) {

@@ -54,6 +54,9 @@ public:
     Tracker(const TrackerParams& params, float frame_period_s);
     void set_params(const TrackerParams& params, float frame_period_s);
     void reset();  // forgets tracks; ids keep counting so none is ever reused
+    // n scans the sensor made that never reached the tracker (loss, silence): each is a missed
+    // scan for every track, so stale tracks die on sensor time, not on the scans we received.
+    void skip_scans(int n);
 
     // One scan: `objects` are all segmented objects (Object::person set by the classifier).
     // object_track (if given) receives, per object, the id of the track it was assigned to or 0.
@@ -73,6 +76,7 @@ private:
     void recover_update(Track& t, const Object& o);
     bool loosely_person(const Object& o) const;
     TrackOutput to_output(const Track& t) const;
+    bool eliminated(const Track& t) const;
 
     TrackerParams p_;
     float period_ = 0.1f;
