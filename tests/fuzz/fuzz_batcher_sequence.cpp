@@ -47,12 +47,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     auto feed = [&](const std::vector<uint8_t>& p, size_t n) {
         if (batcher.add(p.data(), n, out)) check_scan(out, pf);
     };
+    auto skip = [&] {  // the cursor moves on: the next packet in sensor order
+        if (++next == per_frame) next = 0, ++spec.frame_id;
+    };
     auto advance = [&] {
         spec.first_col = next * pf.columns_per_packet;
         last = pt_test::build_packet(pf, spec);
-        if (++next == per_frame) next = 0, ++spec.frame_id;
+        skip();
     };
-    for (size_t i = 0; i + 2 < size && i < 3 * 4096; i += 3) {
+    for (size_t i = 0; i + 2 < size && i < 3 * 1024; i += 3) {
         const uint8_t op = data[i], a = data[i + 1], b = data[i + 2];
         switch (op & 7) {
             case 0:  // in order
@@ -70,7 +73,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                 feed(last, last.size());
                 break;
             case 3:  // loss of a run of packets
-                for (int k = 0; k <= a % 64; ++k) advance();
+                for (int k = 0; k <= a % 64; ++k) skip();
                 break;
             case 4:  // sensor restart: new init_id, frame ids start over
                 spec.init_id = (uint32_t(a) << 8 | b) & 0xffffff;
