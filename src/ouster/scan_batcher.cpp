@@ -154,6 +154,17 @@ std::string size_mismatch_message(const BatcherCounters& c, const PacketFormat& 
 ScanBatcher::ScanBatcher(const SensorInfo& info) : pf_(make_packet_format(info)) {
     for (Slot& s : slot_)
         s.scan = LidarScan(pf_.columns_per_frame, pf_.pixels_per_column, pf_.dual);
+    const int w = std::max(pf_.columns_per_frame, 0);
+    int c0 = info.column_window[0], c1 = info.column_window[1];
+    if (c0 < 0 || c1 < 0 || c0 >= w || c1 >= w || (c0 == 0 && c1 == 0)) c0 = 0, c1 = w - 1;
+    expected_.assign(size_t(w), 0);
+    // An azimuth window may wrap past column 0 (c0 > c1).
+    for (int c = c0, n = 0; w > 0 && n < w; c = (c + 1) % w, ++n) {
+        expected_[size_t(c)] = 1;
+        if (c == c1) break;
+    }
+    expected_count_ = int(std::count(expected_.begin(), expected_.end(), uint8_t(1)));
+    last_expected_col_ = std::max(c1, 0);
 }
 
 void ScanBatcher::start(Slot& slot, uint16_t frame_id, const LidarPacketHeader& hdr) {
@@ -166,6 +177,7 @@ void ScanBatcher::start(Slot& slot, uint16_t frame_id, const LidarPacketHeader& 
         s = LidarScan(w, h, pf_.dual);
     slot.state.assign(size_t(w), 0);
     slot.received = 0;
+    slot.received_expected = 0;
     slot.packets_seen = 0;
     slot.active = true;
     if (started_any_) {  // frame ids that never came between this scan and the previous one
@@ -212,11 +224,15 @@ void ScanBatcher::write_packet(Slot& slot, const uint8_t* packet) {
             if (st == 0) {
                 st = 1;
                 ++slot.received;
+                slot.received_expected += expected_[m];
             }
             continue;
         }
         if (st != 2) {
-            if (st == 0) ++slot.received;
+            if (st == 0) {
+                ++slot.received;
+                slot.received_expected += expected_[m];
+            }
             st = 2;
             ++s.valid_columns;
         }
@@ -258,7 +274,7 @@ void ScanBatcher::emit(LidarScan& out) {
         s.status[c] = 0;
         s.encoder_count[c] = 0;
     }
-    const int lost = w - slot.received;
+    const int lost = expected_count_ - slot.received_expected;
     counters_.lost_columns += uint64_t(lost);
     if (lost > 0)
         ++counters_.incomplete_scans;
@@ -347,7 +363,7 @@ bool ScanBatcher::add(const uint8_t* packet, size_t size, LidarScan& out) {
     ++counters_.packets;
     if (d == 0) {
         write_packet(slot_[0], packet);
-        if (!emitted && slot_[0].received == pf_.columns_per_frame) {
+        if (!emitted && slot_[0].received_expected == expected_count_) {
             emit(out);
             emitted = true;
         }
@@ -367,7 +383,7 @@ bool ScanBatcher::flush(LidarScan& out) {
     Slot& s = slot_[0];
     if (!s.active) return false;
     const bool last = !slot_[1].active;
-    if (last && s.state[size_t(pf_.columns_per_frame) - 1] == 0) {
+    if (last && s.state[size_t(last_expected_col_)] == 0) {
         // The capture stopped inside this scan: not a loss, and not a scan worth emitting.
         ++counters_.unfinished_at_end;
         s.active = false;

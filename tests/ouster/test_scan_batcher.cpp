@@ -1,5 +1,6 @@
 // Scan batcher on generated packets: every profile, loss, reordering, wrap-around, restarts, CRC.
 #include <algorithm>
+#include <array>
 #include <catch2/catch.hpp>
 #include <random>
 
@@ -290,5 +291,38 @@ TEST_CASE("random packets never crash the batcher") {
         while (b.flush(s)) CHECK(s.w == 512);
         const auto& c = b.counters();
         CHECK(c.packets + c.wrong_size + c.bad_crc + c.late_packets == 1000);
+    }
+}
+
+// Proves an azimuth window (column_window, possibly wrapping past column 0) is honoured: the
+// scan completes when the window's columns are in, and columns outside it are not "lost".
+TEST_CASE("column_window scans complete on their window and count loss inside it only") {
+    for (const std::array<int, 2> window :
+         {std::array<int, 2>{128, 383}, std::array<int, 2>{448, 63}}) {
+        INFO(window[0] << ".." << window[1]);
+        SensorInfo info = sensor(LidarProfile::RNG19_RFL8_SIG16_NIR16);
+        info.column_window = window;
+        Feed f(info);
+        auto in_window = [&](int m) {
+            return window[0] <= window[1] ? (m >= window[0] && m <= window[1])
+                                          : (m >= window[0] || m <= window[1]);
+        };
+        for (int frame = 1; frame <= 2; ++frame) {
+            auto pk = frame_packets(f.b.format(), uint16_t(frame));
+            // Start where the window starts, as the sensor does; frame 2 loses one packet.
+            const int first = window[0] / 16;
+            for (int k = 0; k < 32; ++k) {
+                const int i = (first + k) % 32;
+                if (!in_window(i * 16)) continue;
+                if (frame == 2 && k == 3) continue;
+                f.add(pk[size_t(i)]);
+            }
+        }
+        f.flush();
+        REQUIRE(f.scans.size() == 2);
+        CHECK(f.scans[0].valid_columns == (window[0] <= window[1] ? 256 : 128));
+        CHECK(f.b.counters().complete_scans == 1);  // emitted on its window's last packet
+        CHECK(f.b.counters().incomplete_scans == 1);
+        CHECK(f.b.counters().lost_columns == 16);
     }
 }

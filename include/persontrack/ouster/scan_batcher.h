@@ -61,7 +61,8 @@ private:
     struct Slot {
         LidarScan scan;
         std::vector<uint8_t> state;
-        int received = 0;
+        int received = 0;           // distinct columns seen
+        int received_expected = 0;  // of those, inside the metadata's column_window
         int packets_seen = 0;
         bool active = false;
     };
@@ -81,6 +82,10 @@ private:
     int crc_misses_ = 0;
     bool started_any_ = false;  // a scan was started since the last restart
     uint16_t last_started_ = 0;  // frame id of the last scan started, to count missed frames
+    // Columns the sensor measures (column_window; it may wrap); the others are not "lost".
+    std::vector<uint8_t> expected_;
+    int expected_count_ = 0;
+    int last_expected_col_ = 0;
 };
 
 }  // namespace persontrack::ouster
