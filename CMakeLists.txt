@@ -108,7 +108,8 @@ file(GLOB bench_srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tests/bench/*.cpp")
 foreach(src ${bench_srcs})
   get_filename_component(stem ${src} NAME_WE)
   add_executable(${stem} ${src})
-  target_link_libraries(${stem} PRIVATE pt_sim pt_perception pt_io pt_ouster benchmark::benchmark)
+  target_link_libraries(${stem} PRIVATE pt_daemon pt_output pt_sim pt_perception pt_io pt_ouster
+                        benchmark::benchmark)
   target_compile_definitions(${stem} PRIVATE PT_SHARED_DIR="${PT_SHARED_DIR}"
                              PT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endforeach()

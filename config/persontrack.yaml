@@ -89,6 +89,8 @@ pipeline:
     # max_height: 2.3
     # m, shortest upright (or chopped-by-FOV) person
     # min_height: 1.0
+    # m, the same for a person cut off by the field of view
+    # min_height_clipped: 0.5
     # m, arms fully extended
     # max_width: 1.8
     # m, the short horizontal side of a person
@@ -104,7 +106,9 @@ pipeline:
     # measure the share along the object's own wall axis
     # normals_rotation_invariant: true
     # m; with rotation invariance a coherent-normal object is a wall only if its voxel means also lie this close to one plane
-    # wall_plane_rms: 0.015
+    # wall_plane_rms: 0.05
+    # relative to the object's width (a person is ~0.03): flatter objects are walls
+    # wall_flatness: 0.012
     # run the shadow voter
     # shadow: true
     # share of an object's azimuth span inside a closer object's shadow
