@@ -2,6 +2,8 @@
 // problem as "FILE:LINE:COL: key.path: what is wrong".
 #include "persontrack/daemon/config.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -158,8 +160,16 @@ std::string find_preset(const YAML::Node& root, const std::vector<Override>& ove
 
 Override parse_override(const std::string& text) {
     const auto eq = text.find('=');
-    if (eq == std::string::npos || eq == 0)
-        throw ConfigError("--set " + text + ": expected key.path=value");
+    // The key is echoed in messages, which must stay one line: only key.path characters.
+    const bool plain_key = eq != std::string::npos && eq > 0 &&
+                           std::all_of(text.begin(), text.begin() + long(eq), [](char ch) {
+                               return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' ||
+                                      ch == '.' || ch == '-';
+                           });
+    if (!plain_key)
+        throw ConfigError(
+            "--set: expected key.path=value with a key of letters, digits, '_', "
+            "'.', '-'");
     return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
