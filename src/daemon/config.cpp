@@ -170,6 +170,8 @@ Override parse_override(const std::string& text) {
         throw ConfigError(
             "--set: expected key.path=value with a key of letters, digits, '_', "
             "'.', '-'");
+    if (text.find_first_of("\r\n", eq) != std::string::npos)
+        throw ConfigError("--set " + text.substr(0, eq) + ": the value must be one line");
     return {text.substr(0, eq), text.substr(eq + 1)};
 }
 

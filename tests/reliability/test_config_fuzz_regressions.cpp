@@ -22,10 +22,12 @@ std::string config_error(F f) {
 }  // namespace
 
 // fuzz_config crash-bafa688d: a --set whose key held newlines was echoed into a multi-line
-// message; keys are now key.path characters only, and the message is one line.
+// message; keys are now key.path characters only, and the message is one line. Its second
+// find (crash in the same run) was a value holding newlines: values must be one line too.
 TEST_CASE("fuzz regression: --set with a newline in the key gives a one-line error") {
     for (const std::string text :
-         {"output.u\n# Errors name FILE:LINE:COL\nsensor:\n  host=x", "a b=1", "sensor.\r=1"}) {
+         {"output.u\n# Errors name FILE:LINE:COL\nsensor:\n  host=x", "a b=1", "sensor.\r=1",
+          "output.udp.destinations=[a, b]s_rotation_invariant: true\n    # wall_plane_rms: 0.05"}) {
         const std::string msg = config_error([&] { parse_override(text); });
         INFO(msg);
         REQUIRE(!msg.empty());
