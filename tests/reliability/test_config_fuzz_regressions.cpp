@@ -34,6 +34,11 @@ TEST_CASE("fuzz regression: --set with a newline in the key gives a one-line err
         CHECK(msg.find('\n') == std::string::npos);
         CHECK(msg.find('\r') == std::string::npos);
     }
+    // Third find: yaml-cpp's message quoted the bad escape character, a raw newline; every
+    // ConfigError now escapes control characters itself.
+    const ConfigError e("fuzz.yaml:3:1: (file): invalid YAML: unknown escape character: \n");
+    CHECK(std::string(e.what()) ==
+          "fuzz.yaml:3:1: (file): invalid YAML: unknown escape character: \\n");
     // A plain key still parses, whatever its value holds.
     const Override o = parse_override("output.tcp.listen=127.0.0.1:7601");
     CHECK(o.key == "output.tcp.listen");

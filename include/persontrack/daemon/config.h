@@ -13,7 +13,20 @@ namespace persontrack::daemon {
 
 // what() is one line: "FILE:LINE:COL: key.path: what is wrong" (exit kExitConfig).
 struct ConfigError : std::runtime_error {
-    using std::runtime_error::runtime_error;
+    explicit ConfigError(const std::string& what) : std::runtime_error(one_line(what)) {}
+    // Control characters echoed from the input (yaml-cpp quotes the bad one) are escaped.
+    static std::string one_line(const std::string& s) {
+        std::string out;
+        for (char ch : s) {
+            if (ch == '\n')
+                out += "\\n";
+            else if (ch == '\r')
+                out += "\\r";
+            else
+                out += (static_cast<unsigned char>(ch) < 0x20 && ch != '\t') ? ' ' : ch;
+        }
+        return out;
+    }
 };
 
 struct SensorConfig {
