@@ -251,7 +251,7 @@ TEST_CASE("bad config files: exact error line and exit code 78", "[config][e2e]"
     }
 }
 
-TEST_CASE("--check-config accepts the shipped config once its metadata exists", "[config][e2e]") {
+TEST_CASE("persontrackd --check-config accepts the shipped config once its metadata exists", "[config][e2e]") {
     const auto dir = pt_test::scratch_dir("good-config");
     const std::string log = (dir / "out.log").string();
     const auto meta = (pt_test::source_dir() / "pcaps" / "office-walk-512x10.json").string();
