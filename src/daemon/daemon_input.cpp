@@ -97,21 +97,21 @@ void Daemon::State::on_lidar(const uint8_t* data, size_t size, uint64_t rx_ns) {
     if (c.wrong_size != seen_wrong_size) {
         if (!mismatch_reported) {  // reported once; STATUS keeps counting
             mismatch_reported = true;
-            const std::string msg = "metadata mismatch: lidar packet of " +
-                                    std::to_string(c.last_wrong_size) + " bytes does not fit " +
-                                    ouster::to_string(info.udp_profile_lidar) + " " +
-                                    std::to_string(info.pixels_per_column) + "x" +
-                                    std::to_string(info.columns_per_frame) + " (expected " +
-                                    std::to_string(batcher->format().lidar_packet_size) +
-                                    " bytes); check the metadata (" + metadata_from + ")";
+            const std::string msg =
+                "metadata mismatch: " + ouster::size_mismatch_message(c, batcher->format()) +
+                " (metadata: " + metadata_from + ")";
             spdlog::error("{}", msg);
             post_error(msg);
         }
         seen_wrong_size = c.wrong_size;
     }
-    if (c.init_id_changes != seen_init_changes) {
-        seen_init_changes = c.init_id_changes;
-        spdlog::warn("sensor restarted (init_id changed): resetting the background and tracks");
+    // FW 2.x+ says so with init_id; LEGACY packets only show frame ids jumping back.
+    const uint64_t restarts = c.init_id_changes + c.frame_id_resets;
+    if (restarts != seen_init_changes) {
+        seen_init_changes = restarts;
+        spdlog::warn(
+            "sensor restarted (init_id changed or frame ids reset): resetting the "
+            "background and tracks");
         reset_requested = true;
         if (!config.sensor.host.empty() && !refetching.exchange(true)) {
             if (refetch_thread.joinable()) refetch_thread.join();
@@ -146,6 +146,8 @@ void Daemon::State::publish_input_counters() {
     sum.incomplete_scans += c.incomplete_scans;
     sum.late_packets += c.late_packets;
     sum.init_id_changes += c.init_id_changes;
+    sum.frame_id_resets += c.frame_id_resets;
+    sum.missed_frames += c.missed_frames;
     sum.last_wrong_size = c.last_wrong_size ? c.last_wrong_size : sum.last_wrong_size;
     const uint64_t filtered =
         (lidar_rx ? lidar_rx->counters().filtered : 0) + (imu_rx ? imu_rx->counters().filtered : 0);
