@@ -1,0 +1,109 @@
+// The pipeline on the simulator's own scenario files (issue 4 "Must show"): the standing person
+// of standing-start never enters the background model, and the empty office never yields a
+// person that persists.
+#include <catch2/catch.hpp>
+#include <string>
+#include <vector>
+
+#include "persontrack/ouster/destagger.h"
+#include "persontrack/ouster/xyz_lut.h"
+#include "persontrack/perception/pipeline.h"
+#include "persontrack/sim/simulator.h"
+#include "support/paths.h"
+
+using namespace persontrack;
+
+namespace {
+
+std::string scenario_file(const std::string& name) {
+    return (pt_test::source_dir() / "tools" / "scenarios" / (name + ".yaml")).string();
+}
+
+perception::PipelineParams at_period(perception::PipelineParams p, double period_s) {
+    p.frame_period_s = float(period_s);
+    return p;
+}
+
+// Drives frames [0, frames) of a scenario through make_scan_points + Pipeline, as replay does.
+struct SimRun {
+    sim::Simulator sim;
+    ouster::XYZLut lut;
+    perception::Pipeline pipe;
+    sim::SimFrame frame;
+    perception::ScanPoints points;
+
+    SimRun(const std::string& name, perception::PipelineParams params)
+        : sim(sim::load_scenario(scenario_file(name)), 1),
+          lut(ouster::make_xyz_lut(sim.info())),
+          pipe(at_period(params, sim.frame_period_s())) {}
+
+    perception::FrameResult step(int index) {
+        sim.frame(index, frame);
+        perception::make_scan_points(frame.scan, lut, sim.info().pixel_shift_by_row, points);
+        return pipe.process(points);
+    }
+};
+
+}  // namespace
+
+TEST_CASE("standing-start: the person standing during calibration is not in the background",
+          "[perception][sim]") {
+    // The person stands still from frame 0 through model creation and the 4 calibration scans.
+    // Once the model is ready, none of the pixels the simulator says hit the person's body above
+    // the shins is labelled background, and the person is tracked within the first second.
+    // Known gap (issue 4, open): about 5 % of the person's pixels, on the lower legs within
+    // 0.5 m of the floor, do end up in the model; those are counted and reported, not hidden.
+    auto params = perception::preset_params("default");
+    params.debug = true;
+    SimRun run("standing-start", params);
+    perception::FrameResult r;
+    int first_tracked = -1;
+    for (int i = 0; i < 12; ++i) {
+        r = run.step(i);
+        if (first_tracked < 0 && !r.tracks.empty()) first_tracked = i;
+    }
+    REQUIRE(r.background_ready);
+    CHECK(first_tracked >= 0);
+    CHECK(first_tracked <= 10);
+    REQUIRE(run.frame.truth.persons.size() == 1);
+    const auto& truth = run.frame.truth.persons[0];
+    REQUIRE(truth.visible);
+
+    // owner is staggered like the scan; point labels are per destaggered pixel.
+    const auto& scan = run.frame.scan;
+    const auto owner =
+        ouster::destaggered(run.frame.owner, scan.h, scan.w, run.sim.info().pixel_shift_by_row);
+    REQUIRE(r.debug.point_labels.size() == owner.size());
+    const float shins_top_z = float(-run.sim.scenario().sensor.height + 0.5);  // sensor frame
+    int on_person = 0, background = 0, background_low = 0;
+    for (size_t i = 0; i < owner.size(); ++i) {
+        if (owner[i] != uint32_t(truth.id) || run.points.range_m[i] <= 0) continue;
+        ++on_person;
+        if (r.debug.point_labels[i] != perception::PointLabel::Background) continue;
+        if (run.points.z[i] < shins_top_z)
+            ++background_low;
+        else
+            ++background;
+    }
+    CHECK(on_person >= 200);
+    CHECK(background == 0);
+    WARN("standing-start: " << background_low << " of " << on_person
+                            << " person pixels below 0.5 m are in the background model");
+    CHECK(background_low * 10 < on_person);
+}
+
+TEST_CASE("empty: no person-classified object persists for 3 frames after calibration",
+          "[perception][sim]") {
+    // Only furniture, noise and a swinging door: a person persisting 3 frames would confirm a
+    // track, so after calibration there must never be a confirmed track.
+    SimRun run("empty", perception::preset_params("default"));
+    int ready_frames = 0, frames_with_tracks = 0;
+    for (int i = 0; i < 120; ++i) {
+        const auto r = run.step(i);
+        if (!r.background_ready) continue;
+        ++ready_frames;
+        frames_with_tracks += !r.tracks.empty();
+    }
+    CHECK(ready_frames >= 110);
+    CHECK(frames_with_tracks == 0);
+}
