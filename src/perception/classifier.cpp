@@ -17,9 +17,11 @@ float wrap(float a) {
 }  // namespace
 
 int shape_vote(const Object& o, const ClassifierParams& p, const GroundContext& g) {
-    // An object reaching the lowest or highest beam is cut off by the field of view.
-    const bool clipped = o.el_min <= g.lowest_elevation + g.beam_step * 0.5f ||
-                         o.el_max >= g.highest_elevation - g.beam_step * 0.5f;
+    // An object reaching the lowest or highest beam is cut off by the field of view. Rows are
+    // exact; elevations seen from the sensor frame's origin are off by the lidar's mount height.
+    const bool clipped = g.rows > 0 ? (o.row_min <= 0 || o.row_max >= g.rows - 1)
+                                    : (o.el_min <= g.lowest_elevation + g.beam_step * 0.5f ||
+                                       o.el_max >= g.highest_elevation - g.beam_step * 0.5f);
     const float min_h = clipped ? std::min(p.min_height, p.min_height_clipped) : p.min_height;
     bool fits = o.points >= p.min_points && o.height >= min_h && o.height <= p.max_height &&
                 o.width <= p.max_width && o.length <= p.max_length &&

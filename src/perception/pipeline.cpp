@@ -233,6 +233,7 @@ struct Pipeline::State {
         const auto t0 = Clock::now();
         GroundContext ground;
         ground.floor_z = floor_z;
+        ground.rows = geom.h;
         if (!geom.altitude.empty())
             ground.lowest_elevation = *std::min_element(geom.altitude.begin(), geom.altitude.end());
         classify(objects, voxels, params.classifier, full_scan, ground);

@@ -131,6 +131,8 @@ void describe_object(const ScanPoints& scan, const VoxelSet& set, Object& obj) {
     obj.range_max = 0;
     obj.el_min = inf;
     obj.el_max = -inf;
+    obj.row_min = scan.h;
+    obj.row_max = -1;
     Eigen::Vector3d sum(0, 0, 0);
     for (int vi : obj.voxels) {
         const SuperVoxel& v = set.voxels[size_t(vi)];
@@ -157,6 +159,8 @@ void describe_object(const ScanPoints& scan, const VoxelSet& set, Object& obj) {
             const float el = std::asin(std::clamp(scan.z[p] / r, -1.f, 1.f));
             obj.el_min = std::min(obj.el_min, el);
             obj.el_max = std::max(obj.el_max, el);
+            obj.row_min = std::min(obj.row_min, p / std::max(scan.w, 1));
+            obj.row_max = std::max(obj.row_max, p / std::max(scan.w, 1));
             const float da = wrap(std::atan2(scan.y[p], scan.x[p]) - az_c);
             az_lo = std::min(az_lo, da);
             az_hi = std::max(az_hi, da);

@@ -169,3 +169,31 @@ TEST_CASE("vote weights decide ties", "[perception][classify]") {
     CHECK(o->votes.person_score == Approx(2.f));
     CHECK(o->votes.background_score == Approx(1.f));
 }
+
+TEST_CASE("a person cut off by the field of view is found by its image rows",
+          "[perception][classify]") {
+    // 0.9 m from an OS1 only ~0.8 m of a person is in view. Its points' elevations, seen from the
+    // sensor frame's origin 36 mm above the lidar's, stop short of the top beam's, so only the
+    // rows tell that the object is cut off and may be shorter than min_height.
+    Object o;
+    o.points = 900;
+    o.height = 0.8f;
+    o.width = 0.45f;
+    o.length = 0.25f;
+    o.centroid = Eigen::Vector3f(0.9f, 0.f, 0.f);
+    o.min = Eigen::Vector3f(0.8f, -0.2f, -0.4f);
+    o.max = Eigen::Vector3f(1.0f, 0.2f, 0.4f);
+    o.el_min = -0.35f;  // both inside the beams' +-0.39 rad by more than half a beam step
+    o.el_max = 0.35f;
+    o.row_min = 0;
+    o.row_max = 31;
+    ClassifierParams p;  // default: min_height 1.0, min_height_clipped 0.5
+    GroundContext g;
+    g.lowest_elevation = -0.39f;
+    g.highest_elevation = 0.39f;
+    g.rows = 32;
+    CHECK(shape_vote(o, p, g) == +1);
+    o.row_min = 3;  // the same object not touching the first or last row is just too short
+    o.row_max = 28;
+    CHECK(shape_vote(o, p, g) == -1);
+}

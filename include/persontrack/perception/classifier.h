@@ -16,6 +16,7 @@ struct GroundContext {
     float lowest_elevation = -0.4f;  // rad, lowest beam: nearer floor is out of view
     float highest_elevation = 0.4f;  // rad, highest beam
     float beam_step = 0.03f;         // rad, widest gap between beams
+    int rows = 0;  // image height: an object in the first or last row is cut off (0 = unknown)
 };
 
 // Shape (4.4.2), always votes: +1 if height, width and length fit a person (and, if the floor is

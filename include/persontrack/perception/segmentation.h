@@ -22,6 +22,7 @@ struct Object {
     float range_min = 0, range_max = 0;       // from the sensor, m
     float az_centre = 0, az_half = 0;         // azimuth span, rad
     float el_min = 0, el_max = 0;             // elevation span, rad
+    int row_min = 0, row_max = 0;             // image rows spanned (0 = highest beam)
     Votes votes;
     bool person = false;
 };

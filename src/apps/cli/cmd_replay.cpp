@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "persontrack/daemon/config.h"
@@ -13,7 +14,7 @@ namespace persontrack::cli {
 namespace {
 
 struct ReplayCliOptions {
-    std::string pcap, meta, out = "-", rate = "max", preset, config;
+    std::string pcap, meta, out = "-", rate = "max", preset, config, objects;
     std::vector<std::string> sets;
     bool virtual_clock = false, zero_latency = false, quiet = false;
     int64_t frames = -1;
@@ -33,6 +34,32 @@ bool parse_rate(const std::string& text, double& rate) {
     } catch (const std::exception&) {
         return false;
     }
+}
+
+// One line per frame with every segmented object, its votes and label: why a person was or
+// was not found.
+std::string objects_line(const perception::FrameResult& r) {
+    nlohmann::json objects = nlohmann::json::array();
+    for (const auto& o : r.debug.objects) {
+        const auto& v = o.votes;
+        objects.push_back({{"x", o.x},
+                           {"y", o.y},
+                           {"z", o.z},
+                           {"width", o.width},
+                           {"length", o.length},
+                           {"height", o.height},
+                           {"points", o.points},
+                           {"voxels", o.voxels.size()},
+                           {"shape", v.shape},
+                           {"normals", v.normals},
+                           {"shadow", v.shadow},
+                           {"normal_share", v.normal_share},
+                           {"plane_rms", v.plane_rms},
+                           {"person", o.person},
+                           {"track", o.track_id}});
+    }
+    return nlohmann::json{{"class", "OBJECTS"}, {"frame_id", r.frame_id}, {"objects", objects}}
+        .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 int run_replay(const ReplayCliOptions& c) {
@@ -68,6 +95,16 @@ int run_replay(const ReplayCliOptions& c) {
         return kExitConfig;
     }
 
+    std::ofstream objects_file;
+    if (!c.objects.empty()) {
+        o.params.debug = true;
+        objects_file.open(c.objects, std::ios::binary | std::ios::trunc);
+        if (!objects_file) {
+            std::cerr << "persontrack replay: " << c.objects << ": cannot open for writing\n";
+            return kExitCantCreat;
+        }
+    }
+
     std::ofstream file;
     std::ostream* out = &std::cout;
     if (c.out != "-") {
@@ -90,7 +127,10 @@ int run_replay(const ReplayCliOptions& c) {
     try {
         const daemon::ReplayStats s = daemon::run_offline_replay(
             o,
-            [&](const perception::FrameResult&, const std::string& line) { *out << line << '\n'; },
+            [&](const perception::FrameResult& r, const std::string& line) {
+                *out << line << '\n';
+                if (objects_file.is_open()) objects_file << objects_line(r) << '\n';
+            },
             progress);
         out->flush();
         if (!*out) {
@@ -146,6 +186,9 @@ void add_replay(CLI::App& app, int& exit_code) {
     cmd->add_option("--frames", c->frames, "Stop after N scans")->check(CLI::NonNegativeNumber);
     cmd->add_option("--lidar-port", c->lidar_port, "Lidar UDP port (default: the metadata's)")
         ->check(CLI::Range(1, 65535));
+    cmd->add_option("--objects", c->objects,
+                    "Also write every frame's segmented objects with their votes and label "
+                    "(JSON lines) to this file");
     cmd->add_flag("--quiet,-q", c->quiet, "No progress or summary on stderr");
     cmd->callback([c, &exit_code] { exit_code = run_replay(*c); });
 }
