@@ -29,8 +29,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                                      LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL};
     SensorInfo info;
     info.udp_profile_lidar = profiles[data[0] & 3];
-    info.pixels_per_column = 16;  // small frames keep each run fast; layout logic is the same
-    info.columns_per_frame = 512;
+    info.pixels_per_column = 16;   // small frames keep each run fast; layout logic is the same
+    info.columns_per_frame = 128;  // 8 packets a frame: ops reach many frames, recovery is cheap
     info.columns_per_packet = 16;
     info.pixel_shift_by_row.assign(16, 0);
     const bool crc = (data[0] & 4) != 0;
@@ -55,7 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         last = pt_test::build_packet(pf, spec);
         skip();
     };
-    for (size_t i = 0; i + 2 < size && i < 3 * 1024; i += 3) {
+    for (size_t i = 0; i + 2 < size && i < 3 * 256; i += 3) {
         const uint8_t op = data[i], a = data[i + 1], b = data[i + 2];
         switch (op & 7) {
             case 0:  // in order

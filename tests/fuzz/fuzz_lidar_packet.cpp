@@ -16,7 +16,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     SensorInfo info;
     info.udp_profile_lidar = profiles[data[0] & 3];
     info.pixels_per_column = heights[(data[0] >> 2) & 3];
-    info.columns_per_frame = (data[0] & 0x10) ? 512 : 1024;
+    // Narrow frames: the packet layout depends on profile and height only, and zero-filling a
+    // 128x1024 scan per input held the target at ~60 exec/s; ids past the width stay covered.
+    info.columns_per_frame = (data[0] & 0x10) ? 32 : 64;
     info.columns_per_packet = 16;
     info.pixel_shift_by_row.assign(size_t(info.pixels_per_column), 0);
     ScanBatcher batcher(info);
