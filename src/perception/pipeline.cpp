@@ -7,6 +7,7 @@
 
 #include "persontrack/perception/background_model.h"
 #include "persontrack/perception/classifier.h"
+#include "persontrack/perception/person_column.h"
 #include "persontrack/perception/scan_geometry.h"
 #include "persontrack/perception/segmentation.h"
 #include "persontrack/perception/supervoxel.h"
@@ -86,9 +87,13 @@ struct Pipeline::State {
         out.timings.background_build += ms_since(t0);
     }
 
+    // A background voxel makes static what lies within this of its centre (Alg. 2).
+    float column_rho() const { return params.background.radius_factor * params.voxel.radius; }
+
     void add_non_person_voxels(const ScanPoints& scan, bool keep_near_tracks) {
-        std::vector<char> keep_out(voxels.voxels.size(), 0);
-        for (const auto& o : objects) {
+        std::vector<int> out_objects;
+        for (size_t i = 0; i < objects.size(); ++i) {
+            const Object& o = objects[i];
             bool out_of_model = o.person;
             const float near = params.tracker.roi_radius_m;
             if (keep_near_tracks && !out_of_model) {
@@ -99,9 +104,10 @@ struct Pipeline::State {
                 for (const auto& c : person_memory)
                     if ((c.head<2>() - o.centroid.head<2>()).norm() <= near) out_of_model = true;
             }
-            if (out_of_model)
-                for (int v : o.voxels) keep_out[size_t(v)] = 1;
+            if (out_of_model) out_objects.push_back(int(i));
         }
+        std::vector<char> keep_out;
+        keep_out_person_columns(voxels, objects, out_objects, column_rho(), keep_out);
         for (const auto& o : objects)
             if (o.person) person_memory.push_back(o.centroid);
         std::vector<int> which;
@@ -156,19 +162,20 @@ struct Pipeline::State {
         const int need = params.background.absorb_static_scans;
         if (need <= 0 || phase != Phase::Ready || static_scans.empty()) return;
         const auto t0 = Clock::now();
-        std::vector<char> blocked(voxels.voxels.size(), 0);
+        std::vector<int> blocked_objects;
         for (size_t i = 0; i < objects.size(); ++i) {
             bool block = objects[i].person || (i < object_track.size() && object_track[i] != 0);
             for (const auto& t : tracker.tracks())
                 if ((t.centre.head<2>() - objects[i].centroid.head<2>()).norm() <=
                     params.tracker.roi_radius_m + 0.5f * objects[i].width)
                     block = true;
-            if (block)
-                for (int v : objects[i].voxels) blocked[size_t(v)] = 1;
+            if (block) blocked_objects.push_back(int(i));
         }
+        std::vector<char> blocked;
+        keep_out_person_columns(voxels, objects, blocked_objects, column_rho(), blocked);
         std::vector<int> which;
         for (size_t i = 0; i < voxels.voxels.size(); ++i) {
-            if (blocked[i]) continue;
+            if (blocked[i] || near_track(voxels.voxels[i].centre)) continue;
             const SuperVoxel& v = voxels.voxels[i];
             bool still = true;
             for (int k = 0; k < v.count && still; ++k)
@@ -178,6 +185,15 @@ struct Pipeline::State {
         if (!which.empty())
             background.add(scan, geom, voxels, which, params.background, params.voxel);
         out.timings.background += ms_since(t0);
+    }
+
+    // Within a track's ROI radius on the ground plane: a standing person's edges, the floor at
+    // its feet and fragments outside this scan's object stay put too, yet are no background.
+    bool near_track(const Eigen::Vector3f& c) const {
+        for (const auto& t : tracker.tracks())
+            if ((t.centre.head<2>() - c.head<2>()).norm() <= params.tracker.roi_radius_m)
+                return true;
+        return false;
     }
 
     void add_roi(const ScanPoints& scan, const RoiSphere& roi) {

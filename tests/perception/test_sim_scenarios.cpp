@@ -48,48 +48,39 @@ struct SimRun {
 
 TEST_CASE("standing-start: the person standing during calibration is not in the background",
           "[perception][sim]") {
-    // The person stands still from frame 0 through model creation and the 4 calibration scans.
-    // Once the model is ready, none of the pixels the simulator says hit the person's body above
-    // the shins is labelled background, and the person is tracked within the first second.
-    // Known gap (issue 4, open): about 5 % of the person's pixels, on the lower legs within
-    // 0.5 m of the floor, do end up in the model; those are counted and reported, not hidden.
+    // The person stands still from frame 0 through model creation, the 4 calibration scans and
+    // until 5 s. On every frame once the model is ready, not one pixel the simulator says hit the
+    // person's body is labelled background: neither the person's voxels nor the floor around its
+    // feet (whose 2r neighbourhood would swallow the lower legs) entered the model, and the
+    // static-point absorption did not add them later. The person is tracked within 1 s.
     auto params = perception::preset_params("default");
     params.debug = true;
     SimRun run("standing-start", params);
-    perception::FrameResult r;
-    int first_tracked = -1;
-    for (int i = 0; i < 12; ++i) {
-        r = run.step(i);
+    const auto& info = run.sim.info();
+    int first_tracked = -1, ready_frames = 0, on_person = 0, background = 0;
+    for (int i = 0; i < 50; ++i) {  // the script's wait_until: 5.0
+        const perception::FrameResult r = run.step(i);
         if (first_tracked < 0 && !r.tracks.empty()) first_tracked = i;
+        if (!r.background_ready) continue;
+        ++ready_frames;
+        REQUIRE(run.frame.truth.persons.size() == 1);
+        const auto& truth = run.frame.truth.persons[0];
+        REQUIRE(truth.visible);
+        // owner is staggered like the scan; point labels are per destaggered pixel.
+        const auto owner = ouster::destaggered(run.frame.owner, run.frame.scan.h, run.frame.scan.w,
+                                               info.pixel_shift_by_row);
+        REQUIRE(r.debug.point_labels.size() == owner.size());
+        for (size_t p = 0; p < owner.size(); ++p) {
+            if (owner[p] != uint32_t(truth.id) || run.points.range_m[p] <= 0) continue;
+            ++on_person;
+            background += r.debug.point_labels[p] == perception::PointLabel::Background;
+        }
     }
-    REQUIRE(r.background_ready);
+    CHECK(ready_frames >= 44);
+    CHECK(on_person >= 44 * 200);
+    CHECK(background == 0);
     CHECK(first_tracked >= 0);
     CHECK(first_tracked <= 10);
-    REQUIRE(run.frame.truth.persons.size() == 1);
-    const auto& truth = run.frame.truth.persons[0];
-    REQUIRE(truth.visible);
-
-    // owner is staggered like the scan; point labels are per destaggered pixel.
-    const auto& scan = run.frame.scan;
-    const auto owner =
-        ouster::destaggered(run.frame.owner, scan.h, scan.w, run.sim.info().pixel_shift_by_row);
-    REQUIRE(r.debug.point_labels.size() == owner.size());
-    const float shins_top_z = float(-run.sim.scenario().sensor.height + 0.5);  // sensor frame
-    int on_person = 0, background = 0, background_low = 0;
-    for (size_t i = 0; i < owner.size(); ++i) {
-        if (owner[i] != uint32_t(truth.id) || run.points.range_m[i] <= 0) continue;
-        ++on_person;
-        if (r.debug.point_labels[i] != perception::PointLabel::Background) continue;
-        if (run.points.z[i] < shins_top_z)
-            ++background_low;
-        else
-            ++background;
-    }
-    CHECK(on_person >= 200);
-    CHECK(background == 0);
-    WARN("standing-start: " << background_low << " of " << on_person
-                            << " person pixels below 0.5 m are in the background model");
-    CHECK(background_low * 10 < on_person);
 }
 
 TEST_CASE("empty: no person-classified object persists for 3 frames after calibration",
