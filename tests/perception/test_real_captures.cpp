@@ -1,6 +1,6 @@
 // The pipeline on the real Ouster captures (static scenes): decoder -> ScanPoints -> pipeline.
-#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <string>
 
 #include "persontrack/io/pcap_scans.h"
@@ -8,6 +8,7 @@
 #include "persontrack/ouster/xyz_lut.h"
 #include "persontrack/perception/pipeline.h"
 #include "persontrack/perception/supervoxel.h"
+#include "scene_helpers.h"
 #include "support/paths.h"
 
 using namespace persontrack;
@@ -40,9 +41,15 @@ const char* kCaptures[] = {"OS-1-32-G_v2.1.1_1024x10", "OS-2-32-U0_v2.0.0_1024x1
 TEST_CASE("real captures: the model built from a frame finds no movement in it again",
           "[perception][real]") {
     // Issue 4's check on static scenes: background from the frame, then the same frame again.
-    // With every object taken as background the second pass has no moving point at all; with
-    // the classifier on, the only moving points are those of the objects the first scan left
-    // out of the model as persons (these street scenes hold person-sized posts and bushes).
+    // (a) With the classifier's person vote impossible (every object is background), the second
+    //     pass has no moving point at all: the model covers the whole frame it was built from.
+    // (b) With the classifier as shipped, the first scan does call some person-sized posts and
+    //     bushes of these street scenes persons; that is the method's expected behaviour (one
+    //     static scan cannot tell a post from a person standing still: 4.2.1 leaves both out of
+    //     the model, and only the tracker's 3-scan confirmation and later motion tell them
+    //     apart). So the second pass's moving points must all lie in the columns the first scan
+    //     kept out around those objects (their ground-plane extent plus the 2r reach of the
+    //     floor), none elsewhere, and no track is confirmed.
     PT_REQUIRE_SAMPLES();
     for (const char* base : kCaptures) {
         ScanPoints scan;
@@ -56,9 +63,10 @@ TEST_CASE("real captures: the model built from a frame finds no movement in it a
         p.debug = true;
         {
             auto all_background = p;
-            all_background.classifier.min_points = 1 << 30;
+            all_background.classifier.min_points = 1 << 30;  // shape votes background for all
             Pipeline pipe(all_background);
             const FrameResult r0 = pipe.process(scan);
+            CHECK(r0.persons == 0);
             CHECK(r0.background_voxels > 100);
             const FrameResult r1 = pipe.process(scan);
             CHECK(r1.moving_voxels == 0);
@@ -68,17 +76,27 @@ TEST_CASE("real captures: the model built from a frame finds no movement in it a
         Pipeline pipe(p);
         const FrameResult r0 = pipe.process(scan);
         const FrameResult r1 = pipe.process(scan);
-        int person_pixels = 0, moving_not_person = 0;
+        const float rho = p.background.radius_factor * p.voxel.radius;
+        int moving = 0, outside_columns = 0;
         for (size_t i = 0; i < scan.range_m.size(); ++i) {
-            person_pixels += r0.debug.point_labels[i] == PointLabel::Person;
-            const bool moving = r1.debug.point_labels[i] == PointLabel::Moving ||
-                                r1.debug.point_labels[i] == PointLabel::Person ||
-                                (r1.debug.point_labels[i] == PointLabel::Ground &&
-                                 r0.debug.point_labels[i] != PointLabel::Ground);
-            moving_not_person += moving && r0.debug.point_labels[i] != PointLabel::Person;
+            const PointLabel l = r1.debug.point_labels[i];
+            if (l == PointLabel::None || l == PointLabel::Background) continue;
+            ++moving;  // a candidate of movement detection (moving, ground or person voxel)
+            bool in_column = false;
+            for (const DebugObject& o : r0.debug.objects) {
+                // The centroid is within hypot(w, l) of every point of the object's extent.
+                const float reach = std::hypot(o.width, o.length) + rho;
+                in_column = in_column ||
+                            (o.person && std::hypot(scan.x[i] - o.x, scan.y[i] - o.y) <= reach);
+            }
+            outside_columns += !in_column;
         }
-        CHECK(r1.moving_points <= person_pixels);
-        CHECK(moving_not_person == 0);
+        WARN(base << ": first scan classified " << r0.persons << " of " << r0.objects
+                  << " objects person (static posts and bushes), " << moving
+                  << " points moving on the same frame again");
+        CHECK(r1.moving_points == moving);
+        CHECK(outside_columns == 0);
+        if (r0.persons == 0) CHECK(moving == 0);
         CHECK(r1.tracks.empty());  // nothing is confirmed on the second scan
     }
 }
@@ -90,24 +108,7 @@ TEST_CASE("real captures: window neighbour search equals brute force", "[percept
     for (const char* base : kCaptures) {
         ScanPoints scan;
         REQUIRE(first_scan(base, scan));
-        const ScanGeometry geom = make_scan_geometry(scan);
-        std::vector<int> fast;
-        int compared = 0;
-        for (size_t seed = 0; seed < scan.range_m.size(); seed += 211) {
-            if (scan.range_m[seed] < 0.3f) continue;
-            window_neighbours(scan, geom, int(seed), 0.4f, fast);
-            std::vector<int> brute;
-            for (size_t p = 0; p < scan.range_m.size(); ++p) {
-                if (scan.range_m[p] <= 0) continue;
-                const float dx = scan.x[p] - scan.x[seed], dy = scan.y[p] - scan.y[seed],
-                            dz = scan.z[p] - scan.z[seed];
-                if (dx * dx + dy * dy + dz * dz <= 0.16f) brute.push_back(int(p));
-            }
-            std::sort(fast.begin(), fast.end());
-            INFO(base << " seed " << seed << " range " << scan.range_m[seed]);
-            REQUIRE(fast == brute);
-            ++compared;
-        }
-        CHECK(compared > 20);
+        INFO(base);
+        CHECK(pt_synth::window_search_matches_brute_force(scan, 211, 0.4f) > 20);
     }
 }

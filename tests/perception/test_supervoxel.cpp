@@ -5,7 +5,7 @@
 
 #include "persontrack/perception/scan_geometry.h"
 #include "persontrack/perception/supervoxel.h"
-#include "synth_scene.h"
+#include "scene_helpers.h"
 
 using namespace persontrack::perception;
 
@@ -101,22 +101,6 @@ TEST_CASE("window neighbour search equals a brute-force radius search (synthetic
           "[perception][voxel]") {
     // The organised-image window must not miss any point a kd-tree radius search would find.
     const ScanPoints scan = office_with_person();
-    const ScanGeometry geom = make_scan_geometry(scan);
-    std::vector<int> fast;
-    int compared = 0;
-    for (size_t seed = 0; seed < scan.range_m.size(); seed += 97) {
-        if (scan.range_m[seed] < 0.3f) continue;
-        window_neighbours(scan, geom, int(seed), 0.4f, fast);
-        std::vector<int> brute;
-        for (size_t p = 0; p < scan.range_m.size(); ++p) {
-            if (scan.range_m[p] <= 0) continue;
-            const float dx = scan.x[p] - scan.x[seed], dy = scan.y[p] - scan.y[seed],
-                        dz = scan.z[p] - scan.z[seed];
-            if (dx * dx + dy * dy + dz * dz <= 0.16f) brute.push_back(int(p));
-        }
-        std::sort(fast.begin(), fast.end());
-        REQUIRE(fast == brute);
-        ++compared;
-    }
+    const int compared = pt_synth::window_search_matches_brute_force(scan, 97, 0.4f);
     CHECK(compared > 200);
 }
