@@ -25,6 +25,9 @@ PipelineParams preset_params(const std::string& name) {
     p.tracker.gate_grows_with_missed = false;
     p.tracker.recover_updates_centre = false;
     p.tracker.coast_occluded = false;
+    p.segmentation.split_persons = false;
+    p.tracker.report_missed = -1;
+    p.tracker.report_predicted = false;
     return p;
 }
 

@@ -69,7 +69,7 @@ struct Pipeline::State {
         floor_z = estimate_floor_z(voxels, params.voxel);
         mark_ground(voxels, floor_z, params.voxel);
         out.timings.voxelize = ms_since(t0);
-        segment_objects(scan, out);
+        segment_objects(scan, out, /*split_persons=*/false);  // heads of static things are none
         classify_objects(out, /*full_scan=*/true);
         background.clear();
         person_memory.clear();
@@ -238,9 +238,11 @@ struct Pipeline::State {
         out.timings.voxelize = ms_since(t0);
     }
 
-    void segment_objects(const ScanPoints& scan, FrameResult& out) {
+    void segment_objects(const ScanPoints& scan, FrameResult& out, bool split_persons) {
         const auto t0 = Clock::now();
-        make_objects(scan, voxels, geom, params.segmentation, objects);
+        SegmentationParams seg = params.segmentation;
+        seg.split_persons = seg.split_persons && split_persons;
+        make_objects(scan, voxels, geom, seg, objects);
         out.objects = int(objects.size());
         out.timings.segmentation = ms_since(t0);
     }
@@ -372,10 +374,10 @@ FrameResult Pipeline::process(const ScanPoints& scan) {
     if (s.phase == Phase::Create) {
         s.create_background(scan, out);  // 4.2.1: full scan voxelized, segmented, classified
     } else {
-        s.detect_movement(scan, out);    // 4.2.2 + predicted ROIs (4.5.3)
-        s.voxelize_moving(scan, out);    // 4.1 on the regions of interest
-        s.segment_objects(scan, out);    // 4.3
-        s.classify_objects(out, false);  // 4.4
+        s.detect_movement(scan, out);        // 4.2.2 + predicted ROIs (4.5.3)
+        s.voxelize_moving(scan, out);        // 4.1 on the regions of interest
+        s.segment_objects(scan, out, true);  // 4.3
+        s.classify_objects(out, false);      // 4.4
         if (s.phase == Phase::Calibrate) s.calibrate_background(scan, out);
     }
     // Scans that never reached us (packet loss, a silent sensor) are missed scans for tracking.

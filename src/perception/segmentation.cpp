@@ -8,6 +8,8 @@
 #include <limits>
 #include <numeric>
 
+#include "persontrack/perception/object_split.h"
+
 namespace persontrack::perception {
 
 namespace {
@@ -197,6 +199,7 @@ void make_objects(const ScanPoints& scan, const VoxelSet& set, const ScanGeometr
         objects[i].voxels = std::move(comps[i]);
         describe_object(scan, set, objects[i]);
     }
+    split_by_heads(scan, set, params, objects);
 }
 
 }  // namespace persontrack::perception

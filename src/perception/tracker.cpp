@@ -14,6 +14,8 @@ constexpr float kReferencePeriod = 0.1f;  // the thesis's gates are given at 10 
 float bev(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
     return (a.head<2>() - b.head<2>()).norm();
 }
+// Scans since the last person match, hidden ones included: what prediction and gate grow with.
+int since_match(const Track& t) { return t.missed + t.coasted; }
 }  // namespace
 
 Tracker::Tracker(const TrackerParams& params, float frame_period_s) {
@@ -50,7 +52,7 @@ void Tracker::skip_scans(int n) {
 
 float Tracker::gate_for(const Track& t) const {
     float g = p_.gate_m * period_ / kReferencePeriod;
-    if (p_.gate_grows_with_missed) g *= float(std::min(t.missed + 1, 3));
+    if (p_.gate_grows_with_missed) g *= float(std::min(since_match(t) + 1, 3));
     return g;
 }
 
@@ -94,11 +96,11 @@ void Tracker::predict(Track& t) {
     // The shift since the last person match, once per scan missed since then (4.5.1).
     const Eigen::Vector2f v = velocity_per_scan(t);
     t.predicted = t.centre;
-    t.predicted.head<2>() += v * float(t.missed + 1);
+    t.predicted.head<2>() += v * float(since_match(t) + 1);
 }
 
 void Tracker::person_update(Track& t, const Object& o) {
-    const int steps = t.missed + 1;
+    const int steps = since_match(t) + 1;
     t.shift = (o.centroid.head<2>() - t.centre.head<2>()) / float(steps);
     t.centre = o.centroid;
     t.dims = Eigen::Vector3f(o.width, o.length, o.height);
@@ -131,10 +133,11 @@ void Tracker::recover_update(Track& t, const Object& o) {
     if (!p_.recover_updates_centre) return;
     const float a = 0.5f;  // recovered objects are less trusted than person matches
     const Eigen::Vector3f c = t.centre + a * (o.centroid - t.centre);
-    const int steps = t.missed + 1;
+    const int steps = since_match(t) + 1;
     t.shift = (c.head<2>() - t.centre.head<2>()) / float(steps) * 0.5f + t.shift * 0.5f;
     t.centre = c;
     t.missed = 0;
+    t.coasted = 0;
     if (p_.prediction == "kalman") {
         const float r = 4 * p_.kalman_meas * p_.kalman_meas;
         Eigen::Matrix<float, 2, 4> h = Eigen::Matrix<float, 2, 4>::Zero();
@@ -267,7 +270,7 @@ std::vector<RoiSphere> Tracker::predicted_rois() const {
                                        t.kf_x(1) + t.kf_x(3) * period_, t.centre.z());
         } else {
             s.centre = t.centre;
-            s.centre.head<2>() += velocity_per_scan(t) * float(t.missed + 1);
+            s.centre.head<2>() += velocity_per_scan(t) * float(since_match(t) + 1);
         }
         rois.push_back(s);
     }
@@ -277,9 +280,11 @@ std::vector<RoiSphere> Tracker::predicted_rois() const {
 TrackOutput Tracker::to_output(const Track& t) const {
     TrackOutput o;
     o.id = t.id;
+    const bool unseen = t.coasting || (p_.report_missed >= 0 && since_match(t) > p_.report_missed);
     o.state = !t.confirmed ? TrackState::Tentative
-                           : (t.coasting ? TrackState::Coasting : TrackState::Confirmed);
+                           : (unseen ? TrackState::Coasting : TrackState::Confirmed);
     Eigen::Vector2f pos = t.centre.head<2>();
+    if (p_.report_predicted && since_match(t) > 0) pos = t.predicted.head<2>();
     Eigen::Vector2f vel = velocity_per_scan(t) / period_;
     if (p_.prediction == "kalman") {
         pos = t.kf_x.head<2>();

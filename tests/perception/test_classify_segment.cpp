@@ -90,8 +90,29 @@ TEST_CASE("two persons 1 m apart give two objects", "[perception][segment]") {
     CHECK(right->person);
 }
 
+TEST_CASE("two persons shoulder to shoulder chain into one object that the head split divides",
+          "[perception][segment]") {
+    // 0.55 m apart their arms touch, so the chaining links them (the paper preset keeps one wide
+    // object); the default splits it at the dip between the two heads into two persons.
+    pt_synth::Scene s;
+    s.person(4.f, -0.275f);
+    s.person(4.f, 0.275f);
+    const auto paper = pt_synth::analyse(s, preset_params("paper"));
+    CHECK(pt_synth::objects_near(paper, 4.f, 0.f, 0.8f) == 1);
+    const auto a = pt_synth::analyse(s);
+    CHECK(pt_synth::objects_near(a, 4.f, 0.f, 0.8f) == 2);
+    const Object* left = pt_synth::nearest(a, 4.f, -0.275f, 0.2f);
+    const Object* right = pt_synth::nearest(a, 4.f, 0.275f, 0.2f);
+    REQUIRE(left);
+    REQUIRE(right);
+    CHECK(left != right);
+    CHECK(left->person);
+    CHECK(right->person);
+}
+
 TEST_CASE("one person with arms out gives one object", "[perception][segment]") {
-    // Thin arms chain to the torso: one object about 1.8 m wide, not three.
+    // Thin arms chain to the torso: one object about 1.8 m wide, not three; the arms are no
+    // heads, so the head split leaves it whole.
     pt_synth::Scene s;
     s.person(3.f, 0.f, /*arms_out=*/true);
     const auto a = pt_synth::analyse(s);

@@ -216,3 +216,27 @@ TEST_CASE("history keeps at most 30 past states", "[perception][tracker]") {
     CHECK(tr.tracks()[0].history.size() == 30);
     CHECK(tr.tracks()[0].history.back().centre.x() == Approx(2.49f));
 }
+
+TEST_CASE("a track missed for more than report_missed scans is reported coasting, where predicted",
+          "[perception][tracker]") {
+    // A walker (0.1 m per scan) vanishes: for report_missed scans it is still "confirmed" at its
+    // predicted place; after that "coasting" (kept for re-association, but not seen now). The
+    // paper preset (-1) reports every live confirmed track as confirmed at its last centre.
+    for (int report_missed : {2, -1}) {
+        TrackerParams p;
+        p.report_missed = report_missed;
+        p.report_predicted = report_missed >= 0;
+        Tracker tr(p, 0.1f);
+        for (int i = 0; i < 5; ++i) tr.update({person_at(2.f + 0.1f * i, 0.f)}, kNothingHidden);
+        INFO("report_missed " << report_missed);
+        for (int miss = 1; miss <= 5; ++miss) {
+            tr.update({}, kNothingHidden);
+            const auto out = confirmed(tr);
+            REQUIRE(out.size() == 1);
+            const bool seen_state = report_missed < 0 || miss <= report_missed;
+            CHECK(out[0].state == (seen_state ? TrackState::Confirmed : TrackState::Coasting));
+            const float expect_x = report_missed < 0 ? 2.4f : 2.4f + 0.1f * miss;
+            CHECK(out[0].x == Approx(expect_x).margin(0.01));
+        }
+    }
+}

@@ -3,7 +3,8 @@
 // Definitions (per frame matched by frame_id; only frames the pipeline processed are scored):
 // - A truth person is VISIBLE in a frame when its `visible` flag is set and it has at least
 //   min_points returns; otherwise it is HIDDEN (listed, in the scene, but occluded or too sparse).
-// - Scored tracks are those in state "confirmed" (and "coasting" when count_coasting).
+// - Scored tracks are those in state "confirmed" (and "coasting", unseen this scan, when
+//   count_coasting).
 // - Matching: one Hungarian assignment per frame of tracks to persons within gate_m in the
 //   ground plane (x,y). It maximises, in this order: the number of matches, matches to visible
 //   (rather than hidden) persons, pairs continuing the previous frame's pairing, then it
@@ -34,7 +35,7 @@ namespace persontrack::eval {
 struct ScoreParams {
     double gate_m = 0.5;
     int min_points = 20;
-    bool count_coasting = true;
+    bool count_coasting = false;
     bool record_events = false;  // fill Metrics::events (for `eval --events`)
 };
 

@@ -38,6 +38,13 @@ struct SegmentationParams {
     float reflectivity_min_sigma = 4.0f;  // reflectivity units, floor of sqrt(w_R)
     bool use_intensity = true;            // apply eq. 4.2
     bool use_reflectivity = true;         // apply eq. 4.3
+    // Persons side by side chain into one object; split it into one object per head.
+    bool split_persons = true;
+    float split_min_width = 0.7f;        // m, only objects wider than one person are split
+    float split_min_length = 0.1f;       // m, and with a body's depth (walls have none)
+    float split_head_band = 0.45f;       // m below the object's top where heads are looked for
+    float split_head_separation = 0.3f;  // m, closest two heads
+    float split_head_dip = 0.2f;         // m the top heights must dip between two heads
 };
 
 struct ClassifierParams {
@@ -86,8 +93,12 @@ struct TrackerParams {
     bool recover_updates_centre = false;  // a recovered object also moves the track (damped)
     bool coast_occluded = false;  // a missed track hidden behind something closer does not age
     int max_coast = 30;           // scans a hidden track may coast on top of max_missed
-    float kalman_accel = 2.0f;    // m/s^2, process noise of the constant-velocity Kalman filter
-    float kalman_meas = 0.08f;    // m, measurement noise of a person centroid
+    // A confirmed track missed for more scans than this is reported "coasting" (kept, but not
+    // seen now) instead of "confirmed"; -1 reports every live confirmed track as confirmed.
+    int report_missed = 2;
+    bool report_predicted = true;  // a missed track is reported where it is predicted to be
+    float kalman_accel = 2.0f;     // m/s^2, process noise of the constant-velocity Kalman filter
+    float kalman_meas = 0.08f;     // m, measurement noise of a person centroid
 };
 
 struct PipelineParams {

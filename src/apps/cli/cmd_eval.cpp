@@ -14,14 +14,14 @@ struct EvalOptions {
     std::string truth, tracks;
     bool json = false;
     eval::ScoreParams params;
-    bool no_coasting = false;
+    bool with_coasting = false;
     std::string events;
 };
 
 int run_eval(const EvalOptions& o) {
     try {
         eval::ScoreParams p = o.params;
-        p.count_coasting = !o.no_coasting;
+        p.count_coasting = o.with_coasting;
         p.record_events = !o.events.empty();
         const auto truth = eval::read_truth(o.truth);
         const auto tracks = eval::read_tracks(o.tracks);
@@ -67,8 +67,8 @@ void add_eval(CLI::App& app, int& exit_code) {
                     "Returns a truth person needs to count as visible")
         ->default_val(20)
         ->check(CLI::NonNegativeNumber);
-    cmd->add_flag("--no-coasting", o->no_coasting,
-                  "Score only confirmed tracks, not coasting ones");
+    cmd->add_flag("--with-coasting", o->with_coasting,
+                  "Also score coasting tracks (kept but not seen this scan) as detections");
     cmd->add_option("--events", o->events,
                     "Write every FP, FN, ID switch and loss as JSON lines to this file");
     cmd->callback([o, &exit_code] { exit_code = run_eval(*o); });
