@@ -35,6 +35,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
+find_package(Freetype REQUIRED)    # text on render --labels pictures
+find_package(Fontconfig REQUIRED)  # finds the font file for it
 find_package(benchmark REQUIRED)
 find_package(OpenSSL REQUIRED)  # libcrypto's EVP md5 for the decode digest
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search filters segmentation)
@@ -87,7 +89,8 @@ endif()
 file(GLOB cli_srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/apps/cli/*.cpp")
 add_executable(persontrack src/apps/persontrack.cpp ${cli_srcs})
 target_link_libraries(persontrack PRIVATE pt_daemon pt_sim pt_eval pt_output pt_perception
-                      pt_pcl_baseline pt_io pt_ouster CLI11::CLI11 spdlog::spdlog benchmark::benchmark)
+                      pt_pcl_baseline pt_io pt_ouster CLI11::CLI11 spdlog::spdlog benchmark::benchmark
+                      Freetype::Freetype Fontconfig::Fontconfig)
 target_compile_definitions(persontrack PRIVATE PERSONTRACK_VERSION="${PROJECT_VERSION}")
 
 if(EXISTS "${CMAKE_SOURCE_DIR}/src/apps/persontrackd.cpp")

@@ -337,6 +337,12 @@ struct Pipeline::State {
             dob.width = o.width;
             dob.length = o.length;
             dob.height = o.height;
+            dob.min_x = o.min.x();
+            dob.min_y = o.min.y();
+            dob.min_z = o.min.z();
+            dob.max_x = o.max.x();
+            dob.max_y = o.max.y();
+            dob.max_z = o.max.z();
             dob.points = o.points;
             dob.votes = o.votes;
             dob.person = o.person;

@@ -49,6 +49,7 @@ struct DebugVoxel {
 struct DebugObject {
     float x = 0, y = 0, z = 0;  // centroid
     float width = 0, length = 0, height = 0;
+    float min_x = 0, min_y = 0, min_z = 0, max_x = 0, max_y = 0, max_z = 0;  // its points' bounds
     int points = 0;
     Votes votes;
     bool person = false;

@@ -12,6 +12,7 @@
 #include "persontrack/ouster/xyz_lut.h"
 #include "persontrack/sim/render.h"
 #include "persontrack/sim/simulator.h"
+#include "render_labels.h"
 
 namespace persontrack::cli {
 namespace {
@@ -23,6 +24,8 @@ struct RenderOptions {
     std::vector<double> extent{-1, 13, -7, 7};
     double px_per_m = 40;
     bool trail = false;
+    bool labels = false, voxels = false;  // --labels: the pipeline's debug labels instead
+    std::string preset = "default";
 };
 
 bool ends_with(const std::string& s, const std::string& tail) {
@@ -54,6 +57,28 @@ void draw_trail(sim::Canvas& canvas, const std::vector<sim::FrameTruth>& truth) 
             if (p.visible) canvas.point(p.x, p.y, sim::id_colour(p.id), 1);
 }
 
+int render_labels(const RenderOptions& o, const sim::BevView& view) {
+    LabelRenderOptions l;
+    l.input = o.input;
+    l.meta = o.meta;
+    l.out = o.out;
+    l.preset = o.preset;
+    l.frame = o.frame;
+    l.seed = o.seed;
+    l.view = view;
+    l.voxels = o.voxels;
+    try {
+        if (!o.truth.empty()) l.truth_lines = read_truth(o.truth);
+    } catch (const std::invalid_argument& e) {
+        std::cerr << "persontrack render: " << e.what() << "\n";
+        return kExitNoInput;
+    } catch (const std::domain_error& e) {
+        std::cerr << "persontrack render: " << e.what() << "\n";
+        return kExitDataErr;
+    }
+    return run_render_labels(l);
+}
+
 int run_render(const RenderOptions& o) {
     sim::BevView view;
     view.x_min = o.extent[0];
@@ -67,6 +92,7 @@ int run_render(const RenderOptions& o) {
                      "40 Mpixel\n";
         return kExitUsage;
     }
+    if (o.labels) return render_labels(o, view);
     sim::Canvas canvas(view);
     canvas.grid(1.0, {238, 238, 238});
     std::vector<float> xyz;
@@ -165,7 +191,22 @@ int run_render(const RenderOptions& o) {
 void add_render(CLI::App& app, int& exit_code) {
     auto o = std::make_shared<RenderOptions>();
     auto* cmd = app.add_subcommand(
-        "render", "Bird's-eye PNG of one scan with truth boxes (from a pcap or a scenario YAML)");
+        "render",
+        "Bird's-eye PNG of one scan with truth boxes (from a pcap or a scenario YAML); with "
+        "--labels, what the pipeline made of it (thesis Figs. 4.5, 4.6, 4.8)");
+    cmd->footer(
+        "With --labels the scans up to the chosen one run through the pipeline (model creation on "
+        "the first scan, calibration, movement detection, segmentation, classification, "
+        "tracking) and the picture shows its debug output: points coloured static (in the "
+        "background model) / moving (background subtraction, Fig. 4.5) / person (Fig. 4.8) / "
+        "ground; each object's box (red person, blue not; Fig. 4.6/4.8) with its label, track, "
+        "the shape/normals/shadow votes (+ person, - background, 0 abstains) and its height, "
+        "width, length; --voxels adds each super-voxel's outline. Without --frame it draws the "
+        "first scan after calibration in which an object is classified person. The first scan "
+        "(--frame 0 of a scenario) shows the model as created: everything static but persons.\n"
+        "Examples:\n"
+        "  persontrack render --labels tools/scenarios/baseline.yaml --frame 60 --out labels.png\n"
+        "  persontrack render --labels capture.pcap --meta capture.json --voxels --out v.png");
     cmd->add_option("input", o->input, "Capture (X.pcap) or scenario (X.yaml)")->required();
     cmd->add_option("--meta", o->meta, "Sensor metadata JSON (default: X.json beside X.pcap)");
     cmd->add_option("--truth", o->truth, "Simulator truth JSONL, matched by frame_id");
@@ -181,7 +222,16 @@ void add_render(CLI::App& app, int& exit_code) {
     cmd->add_option("--px-per-m", o->px_per_m, "Pixels per metre")
         ->default_val(40)
         ->check(CLI::Range(2.0, 400.0));
-    cmd->add_flag("--trail", o->trail, "Also dot every truth person position of the run");
+    auto* trail =
+        cmd->add_flag("--trail", o->trail, "Also dot every truth person position of the run");
+    auto* labels = cmd->add_flag("--labels", o->labels,
+                                 "Draw the pipeline's point labels, objects, votes and labels");
+    labels->excludes(trail);
+    cmd->add_flag("--voxels", o->voxels, "With --labels: also outline every object's super-voxels")
+        ->needs(labels);
+    cmd->add_option("--preset", o->preset, "With --labels: pipeline preset, default or paper")
+        ->default_val("default")
+        ->needs(labels);
     cmd->callback([o, &exit_code] { exit_code = run_render(*o); });
 }
 
