@@ -16,6 +16,7 @@ PipelineParams preset_params(const std::string& name) {
     // last-shift prediction, greedy GNN, fixed gate, recovery leaves the centre alone.
     p.background.retire_see_through = false;
     p.background.absorb_static_scans = 0;
+    p.background.absorb_unmoved_track_s = 0;
     p.classifier.normals_rotation_invariant = false;
     p.classifier.min_height = 0.5f;
     p.classifier.max_floor_gap = 0.f;
@@ -25,6 +26,7 @@ PipelineParams preset_params(const std::string& name) {
     p.tracker.gate_grows_with_missed = false;
     p.tracker.recover_updates_centre = false;
     p.tracker.coast_occluded = false;
+    p.classifier.shadow_weight = 1.0f;
     p.segmentation.split_persons = false;
     p.tracker.report_missed = -1;
     p.tracker.report_predicted = false;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <unordered_map>
 
 #include "persontrack/perception/background_model.h"
 #include "persontrack/perception/classifier.h"
@@ -12,6 +13,7 @@
 #include "persontrack/perception/segmentation.h"
 #include "persontrack/perception/supervoxel.h"
 #include "persontrack/perception/tracker.h"
+#include "persontrack/perception/unmoved_tracks.h"
 
 namespace persontrack::perception {
 
@@ -44,6 +46,7 @@ struct Pipeline::State {
     std::vector<Eigen::Vector3f> person_memory;  // person centroids seen while building the model
     std::vector<float> prev_range;      // last scan's ranges, for the static-point counters
     std::vector<uint8_t> static_scans;  // per pixel: scans it has been moving but unchanged
+    std::unordered_map<uint32_t, TrackOrigin> track_origins;  // where each track appeared
 
     bool have_frame_id = false;  // last_frame_id is the previous scan's
     uint16_t last_frame_id = 0;
@@ -54,6 +57,7 @@ struct Pipeline::State {
         phase = Phase::Create;
         background.clear();
         tracker.reset();
+        track_origins.clear();
         rois.clear();
         prev_range.clear();
         static_scans.clear();
@@ -185,6 +189,22 @@ struct Pipeline::State {
         if (!which.empty())
             background.add(scan, geom, voxels, which, params.background, params.voxel);
         out.timings.background += ms_since(t0);
+    }
+
+    // A track that appeared after start-up and never moved is a revealed surface: its object
+    // joins the model and the track goes.
+    void absorb_unmoved_tracks(const ScanPoints& scan) {
+        const auto ids = unmoved_tracks(tracker.tracks(), phase == Phase::Ready, params.background,
+                                        params.frame_period_s, track_origins);
+        for (uint32_t id : ids) {
+            std::vector<int> which;
+            for (size_t i = 0; i < objects.size() && i < object_track.size(); ++i)
+                if (object_track[i] == id)
+                    which.insert(which.end(), objects[i].voxels.begin(), objects[i].voxels.end());
+            if (which.empty()) continue;  // not seen this scan: decide when it is
+            background.add(scan, geom, voxels, which, params.background, params.voxel);
+            tracker.drop(id);
+        }
     }
 
     // Within a track's ROI radius on the ground plane: a standing person's edges, the floor at
@@ -390,8 +410,9 @@ FrameResult Pipeline::process(const ScanPoints& scan) {
     if (s.have_frame_id) s.tracker.skip_scans(int(uint16_t(scan.frame_id - s.last_frame_id)) - 1);
     s.have_frame_id = true;
     s.last_frame_id = scan.frame_id;
-    s.track(scan, out);          // 4.5, predicting the ROIs of the next scan
-    s.absorb_static(scan, out);  // adaptive background: what stays put and is no person joins
+    s.track(scan, out);             // 4.5, predicting the ROIs of the next scan
+    s.absorb_static(scan, out);     // adaptive background: what stays put and is no person joins
+    s.absorb_unmoved_tracks(scan);  // ... and "persons" that appeared where they stand
 
     out.background_ready = s.phase == Phase::Ready;
     out.background_voxels = s.background.size();

@@ -32,6 +32,12 @@ void Tracker::reset() {
     scan_ = 0;
 }
 
+void Tracker::drop(uint32_t id) {
+    tracks_.erase(
+        std::remove_if(tracks_.begin(), tracks_.end(), [&](const Track& t) { return t.id == id; }),
+        tracks_.end());
+}
+
 bool Tracker::eliminated(const Track& t) const {
     if (!t.confirmed) return t.hits + (p_.confirm_window - t.scans) < p_.confirm_hits;
     return t.missed >= p_.max_missed;

@@ -1,8 +1,10 @@
 // Track handler (4.5): confirmation, deletion, recover by distance, gate scaling, ids, options.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <string>
 
 #include "persontrack/perception/assignment.h"
+#include "persontrack/perception/params.h"
 #include "persontrack/perception/tracker.h"
 
 using namespace persontrack::perception;
@@ -82,30 +84,35 @@ TEST_CASE("a confirmed track is deleted after 20 missed scans", "[perception][tr
 
 TEST_CASE("recover by distance keeps a misclassified person tracked", "[perception][tracker]") {
     // A crouching person (not classified person, but loosely person-like) inside the 0.5 m gate
-    // of the constant-velocity prediction is assigned; attempts and centre stay as written.
-    Tracker tr(TrackerParams{}, 0.1f);
-    for (int i = 0; i < 3; ++i) tr.update({person_at(3.f + 0.1f * i, 0.f)}, kNothingHidden);
-    Object crouch = person_at(3.3f, 0.f, false);
-    crouch.height = 1.0f;
-    std::vector<uint32_t> assigned;
-    tr.update({crouch}, kNothingHidden, &assigned);
-    REQUIRE(assigned.size() == 1);
-    CHECK(assigned[0] == tr.tracks()[0].id);
-    CHECK(tr.tracks()[0].missed == 0);                 // not counted as a miss
-    CHECK(tr.tracks()[0].centre.x() == Approx(3.2f));  // centre only moves on a person match
-    // A wall-like object in the gate is not recovered and the attempt counts.
-    Object wall = person_at(3.3f, 0.f, false);
-    wall.votes.normals = -1;
-    tr.update({wall}, kNothingHidden, &assigned);
-    CHECK(assigned[0] == 0);
-    CHECK(tr.tracks()[0].missed == 1);
-    // Outside the gate: no recovery.
-    tr.update({person_at(4.5f, 0.f, false)}, kNothingHidden, &assigned);
-    CHECK(assigned[0] == 0);
-    // A real person match resets the attempts.
-    tr.update({person_at(3.5f, 0.f)}, kNothingHidden, &assigned);
-    CHECK(assigned[0] == tr.tracks()[0].id);
-    CHECK(tr.tracks()[0].missed == 0);
+    // of the constant-velocity prediction is assigned. As written (paper) the centre stays; the
+    // default moves it half way to the recovered object and resets the attempts.
+    for (const char* preset : {"paper", "default"}) {
+        INFO(preset);
+        const bool moves = std::string(preset) == "default";
+        Tracker tr(preset_params(preset).tracker, 0.1f);
+        for (int i = 0; i < 3; ++i) tr.update({person_at(3.f + 0.1f * i, 0.f)}, kNothingHidden);
+        Object crouch = person_at(3.3f, 0.f, false);
+        crouch.height = 1.0f;
+        std::vector<uint32_t> assigned;
+        tr.update({crouch}, kNothingHidden, &assigned);
+        REQUIRE(assigned.size() == 1);
+        CHECK(assigned[0] == tr.tracks()[0].id);
+        CHECK(tr.tracks()[0].missed == 0);  // not counted as a miss
+        CHECK(tr.tracks()[0].centre.x() == Approx(moves ? 3.25f : 3.2f));
+        // A wall-like object in the gate is not recovered and the attempt counts.
+        Object wall = person_at(3.3f, 0.f, false);
+        wall.votes.normals = -1;
+        tr.update({wall}, kNothingHidden, &assigned);
+        CHECK(assigned[0] == 0);
+        CHECK(tr.tracks()[0].missed == 1);
+        // Outside the gate: no recovery.
+        tr.update({person_at(4.5f, 0.f, false)}, kNothingHidden, &assigned);
+        CHECK(assigned[0] == 0);
+        // A real person match resets the attempts.
+        tr.update({person_at(3.5f, 0.f)}, kNothingHidden, &assigned);
+        CHECK(assigned[0] == tr.tracks()[0].id);
+        CHECK(tr.tracks()[0].missed == 0);
+    }
 }
 
 TEST_CASE("the gate scales with the frame period (20 Hz halves it)", "[perception][tracker]") {

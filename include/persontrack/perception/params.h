@@ -28,6 +28,10 @@ struct BackgroundParams {
     int absorb_static_scans = 10;  // scans a moving voxel must stay put (no track near) to join the
                                    // model, e.g. a wall revealed from a start-up shadow; 0 = never
     float absorb_tolerance = 0.05f;  // m, range change per scan still counted as "put"
+    // A track born after the model is ready that stays within unmoved_radius of its birthplace
+    // this long is a revealed surface, not a person: its object joins the model. 0 = never.
+    float absorb_unmoved_track_s = 3.0f;
+    float unmoved_radius = 0.3f;  // m
 };
 
 struct SegmentationParams {
@@ -67,7 +71,9 @@ struct ClassifierParams {
     float shadow_overlap =
         0.5f;  // share of an object's azimuth span inside a closer object's shadow
     float shadow_margin_deg = 1.0f;  // deg widening the occluder's angular span
-    float shape_weight = 1.0f, normals_weight = 1.0f, shadow_weight = 1.0f;  // vote weights
+    // Vote weights. Shadow at half: a person half hidden behind another still counts when shape
+    // says person and normals do not object (the paper weighs all three alike).
+    float shape_weight = 1.0f, normals_weight = 1.0f, shadow_weight = 0.5f;
 };
 
 struct TrackerParams {
@@ -89,10 +95,10 @@ struct TrackerParams {
     // "hungarian".
     std::string prediction = "shift";
     std::string assignment = "hungarian";
-    bool gate_grows_with_missed = true;   // gate scales with (missed + 1), capped at 3x
-    bool recover_updates_centre = false;  // a recovered object also moves the track (damped)
-    bool coast_occluded = false;  // a missed track hidden behind something closer does not age
-    int max_coast = 30;           // scans a hidden track may coast on top of max_missed
+    bool gate_grows_with_missed = true;  // gate scales with (missed + 1), capped at 3x
+    bool recover_updates_centre = true;  // a recovered object also moves the track (damped)
+    bool coast_occluded = true;  // a missed track hidden behind something closer does not age
+    int max_coast = 30;          // scans a hidden track may coast on top of max_missed
     // A confirmed track missed for more scans than this is reported "coasting" (kept, but not
     // seen now) instead of "confirmed"; -1 reports every live confirmed track as confirmed.
     int report_missed = 2;

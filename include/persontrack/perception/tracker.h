@@ -53,7 +53,8 @@ public:
 
     Tracker(const TrackerParams& params, float frame_period_s);
     void set_params(const TrackerParams& params, float frame_period_s);
-    void reset();  // forgets tracks; ids keep counting so none is ever reused
+    void reset();            // forgets tracks; ids keep counting so none is ever reused
+    void drop(uint32_t id);  // deletes one track (found to be no person)
     // n scans the sensor made that never reached the tracker (loss, silence): each is a missed
     // scan for every track, so stale tracks die on sensor time, not on the scans we received.
     void skip_scans(int n);
