@@ -211,7 +211,8 @@ void add_render(CLI::App& app, int& exit_code) {
     cmd->add_option("--meta", o->meta, "Sensor metadata JSON (default: X.json beside X.pcap)");
     cmd->add_option("--truth", o->truth, "Simulator truth JSONL, matched by frame_id");
     cmd->add_option("--frame", o->frame,
-                    "The sensor frame_id to draw (default: the first scan); for a scenario, the "
+                    "The sensor frame_id to draw (default: the first scan; with --labels the "
+                    "first scan with a person once the model is ready); for a scenario, the "
                     "frame number")
         ->check(CLI::Range(0, 65535));
     cmd->add_option("--out", o->out, "PNG file to write")->required();
