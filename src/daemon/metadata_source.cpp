@@ -38,12 +38,14 @@ std::string fetch_sensor_metadata(const std::string& host, double timeout_s, int
         beast::error_code ignored;
         stream.socket().shutdown(asio::ip::tcp::socket::shutdown_both, ignored);
         if (res.result() != http::status::ok)
-            throw MetadataSourceError(where + ": HTTP " + std::to_string(res.result_int()));
+            throw MetadataSourceError(where + ": HTTP " + std::to_string(res.result_int()) + " " +
+                                          std::string(res.reason()),
+                                      kExitIoErr);
         return res.body();
     } catch (const MetadataSourceError&) {
         throw;
     } catch (const std::exception& e) {
-        throw MetadataSourceError(where + ": " + e.what());
+        throw MetadataSourceError(where + ": " + e.what(), kExitIoErr);
     }
 }
 
@@ -54,15 +56,20 @@ ouster::SensorInfo obtain_metadata(const SensorConfig& sensor, std::string& from
         int port = 80;
         std::string h;
         if (output::split_host_port(sensor.host, h, port)) host = h;
+        const std::string url = "http://" + sensor.host + "/api/v1/sensor/metadata";
+        int code = kExitIoErr;
         try {
             const std::string text = fetch_sensor_metadata(host, sensor.http_timeout_s, port);
-            from = "http://" + sensor.host + "/api/v1/sensor/metadata";
+            code = kExitDataErr;  // the sensor answered; what it sent must parse
+            from = url;
             return ouster::parse_metadata(text);
-        } catch (const std::exception& e) {
+        } catch (const MetadataSourceError& e) {
             http_error = e.what();
+        } catch (const std::exception& e) {
+            http_error = url + ": " + e.what();
         }
         if (!std::filesystem::exists(sensor.metadata))
-            throw MetadataSourceError(http_error + " (and no file " + sensor.metadata + ")");
+            throw MetadataSourceError(http_error + " (and no file " + sensor.metadata + ")", code);
     }
     try {
         from = sensor.metadata + (http_error.empty() ? "" : " (sensor: " + http_error + ")");
