@@ -49,6 +49,7 @@ void Daemon::State::teardown() {
     boost::asio::post(s.io_in, [&s] {
         if (s.lidar_rx) s.lidar_rx->close();
         if (s.imu_rx) s.imu_rx->close();
+        if (s.counters_timer) s.counters_timer->cancel();
     });
     s.io_in_work.reset();
     if (s.input_thread.joinable()) s.input_thread.join();
@@ -95,8 +96,8 @@ void Daemon::start() {
     } else {
         try {
             s.info = obtain_metadata(s.config.sensor, s.metadata_from);
-        } catch (const std::exception& e) {
-            throw DaemonError(std::string("metadata: ") + e.what(), kExitDataErr);
+        } catch (const MetadataSourceError& e) {
+            throw DaemonError(std::string("metadata: ") + e.what(), e.exit_code);
         }
     }
     if (s.info.columns_per_frame <= 0 || s.info.pixels_per_column <= 0)
@@ -143,8 +144,12 @@ void Daemon::start() {
     }
     s.start_input();  // throws DaemonError on a socket that cannot be bound
     s.io_out_work.emplace(s.io_out.get_executor());
-    s.output_thread = std::thread([&s] { s.io_out.run(); });
+    s.output_thread = std::thread([&s] {
+        name_thread("pt-output");
+        s.io_out.run();
+    });
     s.worker_thread = std::thread([&s] {
+        name_thread("pt-worker");
         try {
             s.worker_loop();
         } catch (const std::exception& e) {  // never expected; exit non-zero so systemd restarts
@@ -159,12 +164,12 @@ void Daemon::start() {
 
 int Daemon::run() {
     State& s = *state_;
-    start();
-    s.running = true;
+    // Signals are caught before start() binds anything: a SIGTERM during start-up (a client
+    // that saw the port in the log) is handled once the output thread runs, never fatal.
     std::unique_ptr<boost::asio::signal_set> signals;
+    std::function<void(const boost::system::error_code&, int)> on_signal;
     if (s.options.handle_signals) {
         signals = std::make_unique<boost::asio::signal_set>(s.io_out, SIGINT, SIGTERM, SIGHUP);
-        std::function<void(const boost::system::error_code&, int)> on_signal;
         on_signal = [this, &signals, &on_signal](const boost::system::error_code& ec, int sig) {
             if (ec) return;
             if (sig == SIGHUP) {
@@ -177,20 +182,19 @@ int Daemon::run() {
             }
         };
         signals->async_wait(on_signal);
-        notify_ready();  // sockets are bound and the threads run
-        {
-            std::unique_lock<std::mutex> lock(s.stop_mutex);
-            s.stop_cv.wait(lock, [&] { return s.stop_requested; });
-        }
+    }
+    start();
+    s.running = true;
+    notify_ready();  // sockets are bound and the threads run
+    {
+        std::unique_lock<std::mutex> lock(s.stop_mutex);
+        s.stop_cv.wait(lock, [&] { return s.stop_requested; });
+    }
+    if (signals)
         boost::asio::post(s.io_out, [&signals] {
             boost::system::error_code ignored;
             signals->cancel(ignored);
         });
-    } else {
-        notify_ready();
-        std::unique_lock<std::mutex> lock(s.stop_mutex);
-        s.stop_cv.wait(lock, [&] { return s.stop_requested; });
-    }
     s.teardown();
     return kExitOk;
 }

@@ -34,7 +34,10 @@ void Daemon::State::start_input() {
     batcher_generation = info_generation;
     last_packet_ns = steady_ns();
     if (!options.replay_path.empty()) {
-        input_thread = std::thread([this] { replay_loop(); });
+        input_thread = std::thread([this] {
+            name_thread("pt-input");
+            replay_loop();
+        });
         return;
     }
     io::UdpReceiverOptions o;
@@ -72,8 +75,13 @@ void Daemon::State::start_input() {
                  config.sensor.multicast_group.empty()
                      ? std::string()
                      : " (multicast " + config.sensor.multicast_group + ")");
+    counters_timer = std::make_unique<boost::asio::steady_timer>(io_in);
+    publish_counters_tick();
     io_in_work.emplace(io_in.get_executor());
-    input_thread = std::thread([this] { io_in.run(); });
+    input_thread = std::thread([this] {
+        name_thread("pt-input");
+        io_in.run();
+    });
 }
 
 void Daemon::State::on_imu(const uint8_t* data, size_t size) {
@@ -154,6 +162,15 @@ void Daemon::State::publish_input_counters() {
     std::lock_guard<std::mutex> lock(input_mutex);
     input.batcher = sum;
     input.filtered = filtered;
+}
+
+void Daemon::State::publish_counters_tick() {
+    counters_timer->expires_after(std::chrono::milliseconds(200));
+    counters_timer->async_wait([this](const boost::system::error_code& ec) {
+        if (ec || stopping) return;
+        publish_input_counters();
+        publish_counters_tick();
+    });
 }
 
 void Daemon::State::replace_batcher(const ouster::SensorInfo& fresh) {

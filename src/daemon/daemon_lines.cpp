@@ -53,6 +53,9 @@ std::string daemon_status_line(const StatusInputs& s) {
     j["scans_complete"] = b.complete_scans;
     j["scans_incomplete"] = b.incomplete_scans;
     j["scans_dropped"] = s.scans_dropped;
+    j["missed_frames"] = b.missed_frames;      // frame ids that never arrived at all
+    j["frame_id_resets"] = b.frame_id_resets;  // LEGACY sensor restarts (ids jumped back)
+    j["init_id_changes"] = b.init_id_changes;  // FW 2.x+ sensor restarts
     j["pipeline_ms_median"] = std::round(s.pipeline_ms_median * 100) / 100;
     j["pipeline_ms_max"] = std::round(s.pipeline_ms_max * 100) / 100;
     j["timestamp_mode"] = s.timestamp_mode.empty() ? "unknown" : s.timestamp_mode;

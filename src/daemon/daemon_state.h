@@ -1,9 +1,12 @@
 // Internal: everything the daemon's three threads share, and who may touch what.
 #pragma once
 
+#include <pthread.h>
+
 #include <atomic>
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <chrono>
 #include <condition_variable>
 #include <memory>
@@ -57,6 +60,8 @@ struct Daemon::State {
     std::optional<WorkGuard> io_in_work;
     std::thread input_thread;
     std::unique_ptr<io::UdpReceiver> lidar_rx, imu_rx;
+    // Republishes the receive counters while nothing reaches on_lidar (a foreign-only source).
+    std::unique_ptr<boost::asio::steady_timer> counters_timer;
     std::unique_ptr<ouster::ScanBatcher> batcher;
     uint64_t batcher_generation = 0;
     ouster::LidarScan scratch;
@@ -111,11 +116,15 @@ struct Daemon::State {
     void apply_new_info(const ouster::SensorInfo& info);
     void replace_batcher(const ouster::SensorInfo& info);
     void publish_input_counters();
+    void publish_counters_tick();
     // daemon_worker.cpp
     void worker_loop();
     void post_error(const std::string& message);
     InputCounters input_counters();
 };
+
+// Names the calling thread (top -H, /proc/PID/task/*/comm, the daemon benchmark): at most 15 chars.
+inline void name_thread(const char* name) { pthread_setname_np(pthread_self(), name); }
 
 // daemon_lines.cpp: the VERSION line with the daemon's extra fields.
 std::string daemon_version_line(const ouster::SensorInfo& info, const std::string& preset);

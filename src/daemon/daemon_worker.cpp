@@ -95,8 +95,11 @@ void Daemon::State::worker_loop() {
 
     const auto watchdog_us = watchdog_interval_us();
     auto next_watchdog = Steady::now();
-    const auto status_period = std::chrono::duration_cast<Steady::duration>(
-        std::chrono::duration<double>(config.output.status_interval_s));
+    auto period_of = [](const OutputConfig& o) {
+        return std::chrono::duration_cast<Steady::duration>(
+            std::chrono::duration<double>(o.status_interval_s));
+    };
+    auto status_period = period_of(config.output);
     auto next_status = Steady::now() + status_period;
     Window latency, pipeline_ms;
     int last_tracks = 0;
@@ -137,6 +140,12 @@ void Daemon::State::worker_loop() {
                 config.frame_period_set = fresh.frame_period_set;
                 config.output = fresh.output;
                 config.log = fresh.log;
+                status_period = period_of(config.output);
+                {  // new clients learn the preset now running
+                    std::lock_guard<std::mutex> lock(version_mutex);
+                    version = daemon_version_line(geometry, config.pipeline.preset);
+                }
+                next_status = std::min(next_status, now + status_period);
                 spdlog::info("reloaded {} (pipeline and output settings; sensor.* needs a restart)",
                              fresh.source);
             } catch (const std::exception& e) {
