@@ -20,7 +20,10 @@ namespace pt_test {
 
 class Child {
 public:
-    Child(const std::vector<std::string>& argv, const std::string& log_path) : log_(log_path) {
+    // extra_env: "NAME=value" entries added to (or replacing) this process's environment.
+    Child(const std::vector<std::string>& argv, const std::string& log_path,
+          const std::vector<std::string>& extra_env = {})
+        : log_(log_path) {
         posix_spawn_file_actions_t fa;
         posix_spawn_file_actions_init(&fa);
         posix_spawn_file_actions_addopen(&fa, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
@@ -29,7 +32,19 @@ public:
         std::vector<char*> args;
         for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
         args.push_back(nullptr);
-        if (posix_spawn(&pid_, args[0], &fa, nullptr, args.data(), environ) != 0) pid_ = -1;
+        std::vector<std::string> env_strings;
+        for (char** e = environ; *e; ++e) {
+            const std::string kv = *e;
+            bool replaced = false;
+            for (const auto& x : extra_env)
+                replaced = replaced || kv.compare(0, x.find('=') + 1, x, 0, x.find('=') + 1) == 0;
+            if (!replaced) env_strings.push_back(kv);
+        }
+        env_strings.insert(env_strings.end(), extra_env.begin(), extra_env.end());
+        std::vector<char*> env;
+        for (auto& e : env_strings) env.push_back(e.data());
+        env.push_back(nullptr);
+        if (posix_spawn(&pid_, args[0], &fa, nullptr, args.data(), env.data()) != 0) pid_ = -1;
         posix_spawn_file_actions_destroy(&fa);
     }
     ~Child() {
@@ -82,6 +97,18 @@ public:
             std::this_thread::sleep_for(std::chrono::milliseconds(20));
         }
         return -1;
+    }
+    pid_t pid() const { return pid_; }
+    // Waits until the log contains text; false after timeout_s or when the child has exited.
+    bool wait_log(const std::string& text, double timeout_s) {
+        const auto end =
+            std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+        while (std::chrono::steady_clock::now() < end) {
+            if (log().find(text) != std::string::npos) return true;
+            if (!running() || wait(0) >= 0) return log().find(text) != std::string::npos;
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
+        return false;
     }
     long rss_kb() const {
         std::ifstream in("/proc/" + std::to_string(pid_) + "/status");

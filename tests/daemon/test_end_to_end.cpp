@@ -1,6 +1,8 @@
 // The real binaries over loopback: persontrackd fed by `persontrack sensor-replay` at the
 // capture's own rate, read by TCP clients, compared with the offline `persontrack replay`.
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -142,20 +144,52 @@ TEST_CASE("live loopback: daemon tracks equal the offline replay, no loss, SIGTE
     CHECK(client.eof());  // closed cleanly (FIN), not left hanging
 }
 
+namespace {
+
+// The daemon's RSS may grow at most this much after warm-up (PT_TEST_RSS_GROWTH_KB overrides).
+long rss_growth_bound_kb() {
+    const char* e = std::getenv("PT_TEST_RSS_GROWTH_KB");
+    return e && std::atol(e) > 0 ? std::atol(e) : 20 * 1024;
+}
+
+// Under AddressSanitizer freed memory sits in a quarantine (256 MB by default) before reuse,
+// so the child gets a small one: after warm-up its RSS is flat again and the same bound holds.
+std::vector<std::string> bounded_quarantine_env() {
+#if defined(__SANITIZE_ADDRESS__)
+    const char* old = std::getenv("ASAN_OPTIONS");
+    return {"ASAN_OPTIONS=" + std::string(old ? old : "") + (old && *old ? ":" : "") +
+            "quarantine_size_mb=8:thread_local_quarantine_size_kb=256"};
+#else
+    return {};
+#endif
+}
+
+std::vector<std::string> read_lines(const std::string& path) {
+    std::ifstream in(path);
+    std::vector<std::string> out;
+    for (std::string line; std::getline(in, line);) out.push_back(line);
+    return out;
+}
+
+}  // namespace
+
 TEST_CASE("16 clients, one never reading: the 15 others get every line, memory stays bounded",
           "[e2e]") {
     // Proves slow-client isolation in the real daemon: the stuck client is cut off after its
-    // limit, the readers see the same complete TRACKS sequence, the daemon's RSS does not grow.
+    // limit; every TRACKS line the daemon wrote (its file sink, checked against its STATUS
+    // frames_processed) while a reader was connected reaches that reader, in order, byte for
+    // byte; frame ids the daemon skipped are its own counted newest-wins drops; RSS stays flat.
     const Capture& cap = sim_capture(40);
     const auto dir = pt_test::scratch_dir("e2e-clients");
+    const std::string all = (dir / "all.jsonl").string();
+    std::filesystem::remove(all);
     auto args = daemon_args(cap.meta, "warn");
-    args[0] = pt_test::persontrackd_bin();
     args.insert(args.end(),
                 {"--replay", cap.pcap, "--rate", "10", "--loop", "--set",
                  "output.tcp.disconnect_dropped=100", "--set", "output.tcp.send_buffer_bytes=8192",
                  "--set", "output.tcp.queue_lines=64", "--set", "output.status_interval_s=0.25",
-                 "--set", "log.level=info"});
-    pt_test::Child daemon(args, (dir / "daemon.log").string());
+                 "--set", "output.file.path=" + all, "--set", "log.level=info"});
+    pt_test::Child daemon(args, (dir / "daemon.log").string(), bounded_quarantine_env());
     const int tcp = daemon.wait_log_int(R"(track stream on tcp \S+ \(port (\d+)\))", 10);
     REQUIRE(tcp > 0);
 
@@ -165,8 +199,8 @@ TEST_CASE("16 clients, one never reading: the 15 others get every line, memory s
         readers.push_back(std::make_unique<pt_test::LineClient>(static_cast<uint16_t>(tcp)));
     for (auto& r : readers) REQUIRE(r->connected());
 
-    // Each reader records the frame ids of the TRACKS lines it saw, for 4 s of stream.
-    std::vector<std::vector<int>> seen(readers.size());
+    // Each reader keeps the TRACKS lines it got, for 4 s of stream.
+    std::vector<std::vector<std::string>> seen(readers.size());
     std::vector<int> errors(readers.size(), 0);
     std::vector<std::thread> threads;
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(4);
@@ -174,9 +208,8 @@ TEST_CASE("16 clients, one never reading: the 15 others get every line, memory s
         threads.emplace_back([&, i] {
             std::string line;
             while (std::chrono::steady_clock::now() < until && readers[i]->read_line(line)) {
-                const json j = json::parse(line);
-                if (j["class"] == "TRACKS") seen[i].push_back(j["frame_id"]);
-                if (j["class"] == "ERROR") ++errors[i];
+                if (line.rfind(R"({"class":"TRACKS")", 0) == 0) seen[i].push_back(line);
+                if (line.rfind(R"({"class":"ERROR")", 0) == 0) ++errors[i];
             }
         });
     std::this_thread::sleep_for(std::chrono::seconds(1));
@@ -186,27 +219,46 @@ TEST_CASE("16 clients, one never reading: the 15 others get every line, memory s
     daemon.signal(SIGTERM);
     CHECK(daemon.wait(5) == 0);
 
-    int gaps0 = 0;
+    // What the daemon produced: its file sink; at each STATUS, TRACKS written == processed.
+    std::vector<std::string> produced;
+    std::vector<int> produced_ids;
+    int statuses = 0;
+    uint64_t dropped = 0;
+    for (const auto& line : read_lines(all)) {
+        const json j = json::parse(line);
+        if (j["class"] == "TRACKS") {
+            produced.push_back(line);
+            produced_ids.push_back(j["frame_id"]);
+        } else if (j["class"] == "STATUS") {
+            CHECK(j["frames_processed"].get<size_t>() == produced.size());
+            dropped = j["scans_dropped"];
+            ++statuses;
+        }
+    }
+    REQUIRE(statuses > 4);
+    // A skipped frame id is a scan the worker was too busy for (newest wins), counted in
+    // scans_dropped; the capture's loop point (39 -> 0) is not a gap.
+    uint64_t gaps = 0;
+    for (size_t k = 1; k < produced_ids.size(); ++k)
+        if (produced_ids[k] != (produced_ids[k - 1] + 1) % 40) ++gaps;
+    CHECK(gaps <= dropped);
+
     for (size_t i = 0; i < seen.size(); ++i) {
+        INFO("reader " << i);
         REQUIRE(seen[i].size() > 100);
         CHECK(errors[i] == 0);  // no reader was ever told it lost lines
-        // Consecutive frame ids (wrapping 39 -> 0 at each loop); a frame the daemon itself
-        // skipped (newest wins, loop restart) is missing for every reader alike, so each
-        // reader must show exactly reader 0's gaps: nothing was lost for one client only.
-        int gaps = 0;
-        for (size_t k = 1; k < seen[i].size(); ++k) {
-            const bool next = seen[i][k] == seen[i][k - 1] + 1;
-            const bool wrap = seen[i][k] == 0 && seen[i][k - 1] == 39;
-            if (!next && !wrap) ++gaps;
-        }
-        if (i == 0) gaps0 = gaps;
-        CHECK(gaps == gaps0);
-        CHECK(gaps <= 5);
-        CHECK(seen[i].size() + 10 >= seen[0].size());  // all saw about the same stretch
+        // The reader's lines are one unbroken stretch of the daemon's output.
+        const auto first = std::find(produced.begin(), produced.end(), seen[i].front());
+        REQUIRE(first != produced.end());
+        const size_t at = static_cast<size_t>(first - produced.begin());
+        REQUIRE(at + seen[i].size() <= produced.size());
+        size_t differ = 0;
+        for (size_t k = 0; k < seen[i].size(); ++k) differ += seen[i][k] != produced[at + k];
+        CHECK(differ == 0);
+        CHECK(seen[i].size() + 10 >= seen[0].size());  // all read about the same stretch
     }
-    const std::string log = daemon.log();
     CHECK(rss_early > 0);
-    CHECK(rss_late - rss_early < 20 * 1024);  // kB: bounded queues, nothing piles up
+    CHECK(rss_late - rss_early < rss_growth_bound_kb());  // bounded queues: nothing piles up
     // The stuck client lost lines and was closed by the server.
     std::string line;
     stuck.set_timeout(0.5);
@@ -251,7 +303,8 @@ TEST_CASE("bad config files: exact error line and exit code 78", "[config][e2e]"
     }
 }
 
-TEST_CASE("persontrackd --check-config accepts the shipped config once its metadata exists", "[config][e2e]") {
+TEST_CASE("persontrackd --check-config accepts the shipped config once its metadata exists",
+          "[config][e2e]") {
     const auto dir = pt_test::scratch_dir("good-config");
     const std::string log = (dir / "out.log").string();
     const auto meta = (pt_test::source_dir() / "pcaps" / "office-walk-512x10.json").string();
