@@ -37,8 +37,9 @@ pipeline:
   # Seconds between scans (default 0.1). Leave it unset: it is then taken from the sensor's
   # lidar_mode (0.1 at 10 Hz, 0.05 at 20 Hz).
   # frame_period_s: 0.1
-  # Every value below is the "default" preset's; they are commented out so that the preset
-  # chooses them. Uncomment a line to override that one value.
+  # Every value below is the "default" preset's; they are commented out so that the
+  # preset chooses them. Uncomment a line to override that one value.
+  # (Written by tools/gen-config-pipeline from params.h.)
   voxel:
     # m, r: a voxel holds points within r of its search point (<= 2r)
     # radius: 0.2
@@ -65,10 +66,16 @@ pipeline:
     # see_through_share: 0.6
     # consecutive seen-through scans before the voxel is retired
     # retire_scans: 5
-    # scans a moving voxel must stay put (no track near) to join the model, e.g. a wall revealed from a start-up shadow; 0 = never
+    # scans a moving voxel must stay put (no track near) to join the model, e.g. a wall revealed
+    # from a start-up shadow; 0 = never
     # absorb_static_scans: 10
     # m, range change per scan still counted as "put"
     # absorb_tolerance: 0.05
+    # A track born after the model is ready that stays within unmoved_radius of its birthplace
+    # this long is a revealed surface, not a person: its object joins the model. 0 = never.
+    # absorb_unmoved_track_s: 3.0
+    # m
+    # unmoved_radius: 0.3
   segmentation:
     # m added to w_D (eq. 4.1) so voxels separated by one beam gap link
     # link_margin: 0.1
@@ -84,10 +91,22 @@ pipeline:
     # use_intensity: true
     # apply eq. 4.3
     # use_reflectivity: true
+    # Persons side by side chain into one object; split it into one object per head.
+    # split_persons: true
+    # m, only objects wider than one person are split
+    # split_min_width: 0.7
+    # m, and with a body's depth (walls have none)
+    # split_min_length: 0.1
+    # m below the object's top where heads are looked for
+    # split_head_band: 0.45
+    # m, closest two heads
+    # split_head_separation: 0.3
+    # m the top heights must dip between two heads
+    # split_head_dip: 0.2
   classifier:
     # m, tallest person
     # max_height: 2.3
-    # m, shortest upright (or chopped-by-FOV) person
+    # m, shortest upright person
     # min_height: 1.0
     # m, the same for a person cut off by the field of view
     # min_height_clipped: 0.5
@@ -99,15 +118,18 @@ pipeline:
     # max_aspect: 1.2
     # points, objects smaller than this vote background by shape
     # min_points: 8
-    # m a person's lowest point may float above the lowest visible floor (0 = no check): lamps, shelves, treetops are no persons
+    # m a person's lowest point may float above the lowest visible floor (0 = no check): lamps,
+    # shelves, treetops are no persons
     # max_floor_gap: 0.6
     # mean |n_x| or |n_y| share above this votes background
     # normals_share: 0.72
     # measure the share along the object's own wall axis
     # normals_rotation_invariant: true
-    # m; with rotation invariance a coherent-normal object is a wall only if its voxel means also lie this close to one plane
+    # With rotation invariance a coherent-normal object is a wall only if it is also flat: the
+    # RMS of its voxel means off their best plane is below both of these (0 disables one). m,
+    # absolute
     # wall_plane_rms: 0.05
-    # relative to the object's width (a person is ~0.03): flatter objects are walls
+    # relative to the object's width (a person is ~0.03)
     # wall_flatness: 0.012
     # run the shadow voter
     # shadow: true
@@ -115,12 +137,11 @@ pipeline:
     # shadow_overlap: 0.5
     # deg widening the occluder's angular span
     # shadow_margin_deg: 1.0
-    # vote weights
+    # Vote weights. Shadow at half: a person half hidden behind another still counts when shape
+    # says person and normals do not object (the paper weighs all three alike).
     # shape_weight: 1.0
-    # vote weights
     # normals_weight: 1.0
-    # vote weights
-    # shadow_weight: 1.0
+    # shadow_weight: 0.5
   tracker:
     # Track Threshold: consecutive person classifications to confirm
     # confirm_hits: 3
@@ -134,9 +155,9 @@ pipeline:
     # history: 30
     # m, gate around the constant-velocity prediction (Alg. 3)
     # recover_gate_m: 0.5
-    # m, sphere around each predicted centre fed to movement detection Looser person conditions of recover by distance (Alg. 3, line 6).
+    # m, sphere around each predicted centre fed to movement detection
     # roi_radius_m: 0.8
-    # m
+    # Looser person conditions of recover by distance (Alg. 3, line 6). m
     # recover_max_height: 2.4
     # m
     # recover_max_width: 2.0
@@ -144,20 +165,27 @@ pipeline:
     # recover_max_length: 1.5
     # m
     # recover_min_height: 0.3
-    #  Future-work options (thesis ch. 6), named; "paper" preset keeps the method as written.
     # recover_min_points: 5
-    # "shift" (last shift), "history" (fit over kept states), "kalman"
+    # Future-work options (thesis ch. 6), named; "paper" preset keeps the method as written.
+    # Defaults (measured best over the suite, tools/scenarios/RESULTS.md): last-shift
+    # prediction, hungarian assignment, growing gate, recovery moving the centre, occlusion
+    # coasting. The prediction is "shift" (last shift), "history" (fit over kept states) or
+    # "kalman"; the assignment is "gnn" or "hungarian".
     # prediction: shift
-    # "gnn" (greedy nearest) or "hungarian" (global)
-    # assignment: gnn
+    # assignment: hungarian
     # gate scales with (missed + 1), capped at 3x
-    # gate_grows_with_missed: false
+    # gate_grows_with_missed: true
     # a recovered object also moves the track (damped)
-    # recover_updates_centre: false
+    # recover_updates_centre: true
     # a missed track hidden behind something closer does not age
-    # coast_occluded: false
+    # coast_occluded: true
     # scans a hidden track may coast on top of max_missed
     # max_coast: 30
+    # A confirmed track missed for more scans than this is reported "coasting" (kept, but not
+    # seen now) instead of "confirmed"; -1 reports every live confirmed track as confirmed.
+    # report_missed: 2
+    # a missed track is reported where it is predicted to be
+    # report_predicted: true
     # m/s^2, process noise of the constant-velocity Kalman filter
     # kalman_accel: 2.0
     # m, measurement noise of a person centroid
