@@ -88,6 +88,22 @@ TEST_CASE("e2e baseline: one walking person is tracked to the issue-5 targets") 
     check_person_targets(replay_and_score(simulated("baseline"), "default").metrics);
 }
 
+TEST_CASE("e2e near-sensor: a person 1 m away, cut off by the field of view, is tracked") {
+    // Frames 30-90 pass 0.9-1.5 m from the sensor, where under 0.8 m of the person is in view:
+    // the rows of the image (not the elevations) tell the classifier the object is cut off.
+    check_person_targets(replay_and_score(simulated("near-sensor", 120), "default").metrics);
+}
+
+TEST_CASE("e2e crowd: eight persons, pairs side by side, are told apart") {
+    // Two pairs walk shoulder to shoulder: the chaining joins each pair, the head split must
+    // part them again. Without it recall was ~60 %; with it the first 12 s give ~93 %.
+    const auto m = replay_and_score(simulated("crowd", 120), "default").metrics;
+    INFO(eval::metrics_text(m));
+    CHECK(m.recall() >= 0.85);
+    CHECK(m.precision() >= 0.95);
+    CHECK(m.mover_false_tracks == 0);
+}
+
 TEST_CASE("e2e empty: no confirmed track in an empty room") {
     const auto m = replay_and_score(simulated("empty"), "default").metrics;
     INFO(eval::metrics_text(m));
