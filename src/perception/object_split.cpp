@@ -98,16 +98,11 @@ std::vector<Eigen::Vector2f> find_heads(const ScanPoints& scan, const VoxelSet& 
     return out;
 }
 
-void split_by_heads(const ScanPoints& scan, const VoxelSet& set, const SegmentationParams& p,
-                    std::vector<Object>& objects) {
-    if (!p.split_persons) return;
-    const size_t n = objects.size();
-    for (size_t i = 0; i < n; ++i) {
-        // Flat things (a wall seen through a doorway) have no bodies to split.
-        if (objects[i].width <= p.split_min_width || objects[i].length < p.split_min_length)
-            continue;
-        const std::vector<Eigen::Vector2f> heads = find_heads(scan, set, objects[i], p);
-        if (heads.size() < 2) continue;
+namespace {
+// Replaces objects[i] by one object per seed, each voxel going to the nearest seed.
+void split_at(const ScanPoints& scan, const VoxelSet& set,
+              const std::vector<Eigen::Vector2f>& heads, size_t i, std::vector<Object>& objects) {
+    {
         std::vector<Object> parts(heads.size());
         for (int vi : objects[i].voxels) {
             const Eigen::Vector2f c = set.voxels[size_t(vi)].mean.head<2>();
@@ -127,6 +122,40 @@ void split_by_heads(const ScanPoints& scan, const VoxelSet& set, const Segmentat
                 objects.push_back(std::move(part));
             }
         }
+    }
+}
+
+// Flat things (a wall seen through a doorway) have no bodies to split.
+bool splittable(const Object& o, const SegmentationParams& p) {
+    return o.width > p.split_min_width && o.length >= p.split_min_length;
+}
+}  // namespace
+
+void split_by_heads(const ScanPoints& scan, const VoxelSet& set, const SegmentationParams& p,
+                    std::vector<Object>& objects) {
+    if (!p.split_persons) return;
+    const size_t n = objects.size();
+    for (size_t i = 0; i < n; ++i) {
+        if (!splittable(objects[i], p)) continue;
+        const std::vector<Eigen::Vector2f> heads = find_heads(scan, set, objects[i], p);
+        if (heads.size() >= 2) split_at(scan, set, heads, i, objects);
+    }
+}
+
+void split_by_tracks(const ScanPoints& scan, const VoxelSet& set, const SegmentationParams& p,
+                     const std::vector<Eigen::Vector3f>& predicted, std::vector<Object>& objects) {
+    if (!p.split_persons || predicted.size() < 2) return;
+    const float margin = 0.15f;  // m: a centre just outside the points still belongs to them
+    const size_t n = objects.size();
+    for (size_t i = 0; i < n; ++i) {
+        const Object& o = objects[i];
+        if (!splittable(o, p)) continue;
+        std::vector<Eigen::Vector2f> inside;
+        for (const auto& c : predicted)
+            if (c.x() >= o.min.x() - margin && c.x() <= o.max.x() + margin &&
+                c.y() >= o.min.y() - margin && c.y() <= o.max.y() + margin)
+                inside.push_back(c.head<2>());
+        if (inside.size() >= 2) split_at(scan, set, inside, i, objects);
     }
 }
 

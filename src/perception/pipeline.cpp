@@ -8,6 +8,7 @@
 
 #include "persontrack/perception/background_model.h"
 #include "persontrack/perception/classifier.h"
+#include "persontrack/perception/object_split.h"
 #include "persontrack/perception/person_column.h"
 #include "persontrack/perception/scan_geometry.h"
 #include "persontrack/perception/segmentation.h"
@@ -263,6 +264,10 @@ struct Pipeline::State {
         SegmentationParams seg = params.segmentation;
         seg.split_persons = seg.split_persons && split_persons;
         make_objects(scan, voxels, geom, seg, objects);
+        // Two tracks predicted inside one object: persons crossing, merged for this scan.
+        std::vector<Eigen::Vector3f> predicted;
+        for (const RoiSphere& r : rois) predicted.push_back(r.centre);
+        if (split_persons) split_by_tracks(scan, voxels, seg, predicted, objects);
         out.objects = int(objects.size());
         out.timings.segmentation = ms_since(t0);
     }

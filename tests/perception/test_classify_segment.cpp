@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "persontrack/perception/object_split.h"
 #include "scene_helpers.h"
 
 using namespace persontrack::perception;
@@ -217,4 +218,27 @@ TEST_CASE("a person cut off by the field of view is found by its image rows",
     o.row_min = 3;  // the same object not touching the first or last row is just too short
     o.row_max = 28;
     CHECK(shape_vote(o, p, g) == -1);
+}
+
+TEST_CASE("two tracks predicted inside one object split it", "[perception][segment]") {
+    // Persons crossing merge for a scan; with the head split unable to part them (dip set out of
+    // reach), the two tracks' predicted centres inside the merged object divide it.
+    pt_synth::Scene s;
+    s.person(4.f, -0.275f);
+    s.person(4.f, 0.275f);
+    PipelineParams p = preset_params("default");
+    p.segmentation.split_head_dip = 10.f;
+    auto a = pt_synth::analyse(s, p);
+    REQUIRE(pt_synth::objects_near(a, 4.f, 0.f, 0.8f) == 1);
+    split_by_tracks(a.scan, a.voxels, p.segmentation, {Eigen::Vector3f(4.f, 0.f, 0.f)},
+                    a.objects);  // one centre: nothing to split
+    CHECK(pt_synth::objects_near(a, 4.f, 0.f, 0.8f) == 1);
+    split_by_tracks(a.scan, a.voxels, p.segmentation,
+                    {Eigen::Vector3f(4.f, -0.3f, 0.f), Eigen::Vector3f(4.f, 0.3f, 0.f)}, a.objects);
+    CHECK(pt_synth::objects_near(a, 4.f, 0.f, 0.8f) == 2);
+    const Object* left = pt_synth::nearest(a, 4.f, -0.275f, 0.2f);
+    const Object* right = pt_synth::nearest(a, 4.f, 0.275f, 0.2f);
+    REQUIRE(left);
+    REQUIRE(right);
+    CHECK(left != right);
 }

@@ -23,4 +23,9 @@ std::vector<Eigen::Vector2f> find_heads(const ScanPoints& scan, const VoxelSet& 
 void split_by_heads(const ScanPoints& scan, const VoxelSet& set, const SegmentationParams& p,
                     std::vector<Object>& objects);
 
+// An object wider than p.split_min_width holding the predicted centres of two or more tracks
+// (two persons crossing, merged for a scan) becomes one object per centre, voxels to the nearest.
+void split_by_tracks(const ScanPoints& scan, const VoxelSet& set, const SegmentationParams& p,
+                     const std::vector<Eigen::Vector3f>& predicted, std::vector<Object>& objects);
+
 }  // namespace persontrack::perception
