@@ -119,8 +119,9 @@ TEST_CASE("render --labels colours as person only the points on the truth person
     (void)moving;              // moving but unclassified points are allowed, not required
 }
 
-TEST_CASE("render --labels on the first scan shows the model as created; --voxels outlines voxels",
-          "[sim][cli][render]") {
+TEST_CASE(
+    "render --labels on the first scan shows the model as created, and --voxels outlines voxels",
+    "[sim][cli][render]") {
     // Frame 0 of standing-start: everything static but the standing person, whom the full-scan
     // classification already calls a person (4.2.1). --voxels adds red outlines of the person's
     // voxels (drawn over its points), so the picture gains red pixels.
