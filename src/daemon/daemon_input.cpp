@@ -92,9 +92,11 @@ void Daemon::State::on_imu(const uint8_t* data, size_t size) {
 
 void Daemon::State::on_lidar(const uint8_t* data, size_t size, uint64_t rx_ns) {
     last_packet_ns = steady_ns();
+    note_packet(mode_check, batcher->format(), data, size);
     const bool done = batcher->add(data, size, scratch);
     const auto& c = batcher->counters();
-    if (done) {
+    if (done) check_lidar_mode(c);
+    if (done && !mode_check.mismatched) {
         ScanItem item;
         item.scan = std::move(scratch);
         item.complete_host_ns = rx_ns;
@@ -141,6 +143,23 @@ void Daemon::State::on_lidar(const uint8_t* data, size_t size, uint64_t rx_ns) {
     publish_input_counters();
 }
 
+// Same-size packets of another lidar mode: said once, such scans are not processed, and the
+// first scan that fits again resets background and tracks (they were built on wrong geometry).
+void Daemon::State::check_lidar_mode(const ouster::BatcherCounters& c) {
+    const ModeVerdict v = check_mode(mode_check, scratch, c, info);
+    if (!v.error.empty()) {
+        spdlog::error("{}; metadata from {}", v.error, metadata_from);
+        post_error(v.error);
+    }
+    if (v.recovered) {
+        spdlog::info(
+            "lidar mode: the stream fits the metadata ({}) again; resetting the "
+            "background and tracks",
+            info.lidar_mode);
+        reset_requested = true;
+    }
+}
+
 void Daemon::State::publish_input_counters() {
     ouster::BatcherCounters sum = batcher_base;
     const auto& c = batcher->counters();
@@ -162,6 +181,7 @@ void Daemon::State::publish_input_counters() {
     std::lock_guard<std::mutex> lock(input_mutex);
     input.batcher = sum;
     input.filtered = filtered;
+    input.mode_mismatch_scans = mode_check.mismatched_scans;
 }
 
 void Daemon::State::publish_counters_tick() {
@@ -180,6 +200,9 @@ void Daemon::State::replace_batcher(const ouster::SensorInfo& fresh) {
         batcher_base = input.batcher;
     }
     batcher = std::make_unique<ouster::ScanBatcher>(fresh);
+    mode_check.seen_bad_ids = 0;  // the new batcher counts from zero
+    mode_check.seen_wide = mode_check.wide_packets;
+    mode_check.narrow_run = 0;
     seen_wrong_size = 0;
     seen_init_changes = 0;
 }
@@ -195,6 +218,7 @@ void Daemon::State::apply_new_info(const ouster::SensorInfo& fresh) {
     }
     replace_batcher(fresh);
     mismatch_reported = false;
+    mode_check.mismatched = false;  // judged afresh against the new metadata
     spdlog::info("metadata reloaded from {}: {} {}", metadata_from, fresh.prod_line,
                  fresh.lidar_mode);
     std::lock_guard<std::mutex> lock(version_mutex);

@@ -52,6 +52,7 @@ std::string daemon_status_line(const StatusInputs& s) {
     j["imu_packets"] = s.input.imu_packets;
     j["scans_complete"] = b.complete_scans;
     j["scans_incomplete"] = b.incomplete_scans;
+    j["scans_mode_mismatch"] = s.input.mode_mismatch_scans;  // stream in another lidar mode
     j["scans_dropped"] = s.scans_dropped;
     j["missed_frames"] = b.missed_frames;      // frame ids that never arrived at all
     j["frame_id_resets"] = b.frame_id_resets;  // LEGACY sensor restarts (ids jumped back)

@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "mode_check.h"
 #include "persontrack/daemon/config.h"
 #include "persontrack/daemon/daemon.h"
 #include "persontrack/daemon/latest_queue.h"
@@ -40,6 +41,7 @@ struct ScanItem {
 struct InputCounters {
     ouster::BatcherCounters batcher;
     uint64_t imu_packets = 0, imu_bad = 0, other_packets = 0, filtered = 0, receive_errors = 0;
+    uint64_t mode_mismatch_scans = 0;  // scans not processed: the stream is in another lidar mode
 };
 
 using WorkGuard = boost::asio::executor_work_guard<boost::asio::io_context::executor_type>;
@@ -67,6 +69,7 @@ struct Daemon::State {
     ouster::LidarScan scratch;
     uint64_t seen_wrong_size = 0, seen_init_changes = 0;
     bool mismatch_reported = false;
+    ModeCheck mode_check;  // lidar mode of the stream vs the metadata (mode_check.h)
     ouster::BatcherCounters batcher_base;  // counts of batchers replaced (replay loops, restarts)
     std::thread refetch_thread;
     std::atomic<bool> refetching{false};
@@ -116,6 +119,7 @@ struct Daemon::State {
     void apply_new_info(const ouster::SensorInfo& info);
     void replace_batcher(const ouster::SensorInfo& info);
     void publish_input_counters();
+    void check_lidar_mode(const ouster::BatcherCounters& counters);
     void publish_counters_tick();
     // daemon_worker.cpp
     void worker_loop();

@@ -1,0 +1,42 @@
+// Internal: tells a stream in another lidar mode than the metadata's when the packet sizes
+// still fit (same profile and channel count, e.g. 1024x10 packets under 2048x10 metadata).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "persontrack/ouster/lidar_scan.h"
+#include "persontrack/ouster/packet_format.h"
+#include "persontrack/ouster/scan_batcher.h"
+#include "persontrack/ouster/sensor_info.h"
+
+namespace persontrack::daemon {
+
+struct ModeCheck {
+    int narrow_run = 0;             // scans in a row holding only the lower half of the columns
+    uint64_t seen_bad_ids = 0;      // batcher's bad_measurement_id at the last scan
+    uint64_t wide_packets = 0;      // packets whose first column lies past the metadata's width
+    uint64_t seen_wide = 0;         // wide_packets at the last scan
+    bool mismatched = false;        // established (reported once) and not yet recovered
+    uint64_t mismatched_scans = 0;  // scans not processed because of it (STATUS)
+};
+
+struct ModeVerdict {
+    bool drop = false;       // the scan's geometry is wrong: do not process it
+    std::string error;       // set once, when the mismatch is established
+    bool recovered = false;  // the stream fits the metadata again
+};
+
+// Scans in a row that must look narrower before it is called a mismatch (not packet loss).
+constexpr int kNarrowScans = 3;
+
+// Called for every lidar packet before the batcher: a packet of a wider mode, whose columns
+// lie past the metadata's width, would otherwise pass as "late" once a scan is complete.
+void note_packet(ModeCheck& st, const ouster::PacketFormat& pf, const uint8_t* packet, size_t size);
+
+// Called for every scan the batcher emits, with its counters after that scan and the metadata
+// it was batched with.
+ModeVerdict check_mode(ModeCheck& st, const ouster::LidarScan& scan,
+                       const ouster::BatcherCounters& counters, const ouster::SensorInfo& info);
+
+}  // namespace persontrack::daemon
