@@ -1,4 +1,6 @@
 // TCP fan-out: greeting first, every line to readers in order, a stuck client bounded and cut off.
+#include <algorithm>
+#include <atomic>
 #include <boost/asio/executor_work_guard.hpp>
 #include <catch2/catch.hpp>
 #include <chrono>
@@ -61,7 +63,7 @@ TEST_CASE("15 reading clients get every line while a 16th never reads", "[tcp]")
 
     const int kLines = 1500;
     const std::string pad(2000, 'x');  // 3 MB in all: far beyond the stuck client's buffers
-    std::vector<int> got(readers.size(), 0);
+    std::vector<std::atomic<int>> got(readers.size());
     std::vector<bool> in_order(readers.size(), true);
     std::vector<std::thread> threads;
     for (size_t r = 0; r < readers.size(); ++r)
@@ -75,13 +77,22 @@ TEST_CASE("15 reading clients get every line while a 16th never reads", "[tcp]")
                 ++got[r];
             }
         });
+    // Paced by the slowest reader (at most half a queue ahead of it), so a machine slowed by
+    // sanitizers or other jobs tests the same thing: only the stuck client falls behind.
+    auto slowest = [&] {
+        int m = kLines;
+        for (const auto& g : got) m = std::min(m, g.load());
+        return m;
+    };
     for (int i = 0; i < kLines; ++i) {
+        for (int w = 0; w < 2000 && slowest() < i - int(o.queue_lines) / 2; ++w)
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
         st.server->publish("{\"n\":" + std::to_string(i) + ",\"p\":\"" + pad + "\"}");
         std::this_thread::sleep_for(std::chrono::microseconds(300));
     }
     for (auto& t : threads) t.join();
     for (size_t r = 0; r < readers.size(); ++r) {
-        CHECK(got[r] == kLines);
+        CHECK(got[r].load() == kLines);
         CHECK(in_order[r]);
     }
     const auto& c = st.server->counters();
