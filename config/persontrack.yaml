@@ -73,7 +73,7 @@ pipeline:
     # absorb_tolerance: 0.05
     # A track born after the model is ready that stays within unmoved_radius of its birthplace
     # this long is a revealed surface, not a person: its object joins the model. 0 = never.
-    # absorb_unmoved_track_s: 3.0
+    # absorb_unmoved_track_s: 2.0
     # m
     # unmoved_radius: 0.3
   segmentation:
@@ -181,6 +181,8 @@ pipeline:
     # coast_occluded: true
     # scans a hidden track may coast on top of max_missed
     # max_coast: 30
+    # s of constant velocity a prediction adds at most; 0 = no cap
+    # max_extrapolate_s: 2.0
     # A confirmed track missed for more scans than this is reported "coasting" (kept, but not
     # seen now) instead of "confirmed"; -1 reports every live confirmed track as confirmed.
     # report_missed: 2

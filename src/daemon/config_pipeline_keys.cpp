@@ -130,6 +130,8 @@ std::vector<Key> pipeline_keys() {
          bool_key(PT_FIELD(tracker.recover_updates_centre))},
         {"pipeline.tracker.coast_occluded", bool_key(PT_FIELD(tracker.coast_occluded))},
         {"pipeline.tracker.max_coast", int_key(PT_FIELD(tracker.max_coast), 0, 1000000)},
+        {"pipeline.tracker.max_extrapolate_s",
+         real_key(PT_FIELD(tracker.max_extrapolate_s), 0.0, 1000000.0)},
         {"pipeline.tracker.report_missed", int_key(PT_FIELD(tracker.report_missed), -1, 1000000)},
         {"pipeline.tracker.report_predicted", bool_key(PT_FIELD(tracker.report_predicted))},
         {"pipeline.tracker.kalman_accel", real_key(PT_FIELD(tracker.kalman_accel), 0.0, 1000.0)},

@@ -62,6 +62,14 @@ float Tracker::gate_for(const Track& t) const {
     return g;
 }
 
+int Tracker::extrapolated_scans(const Track& t) const {
+    // A person unseen for long has stopped or turned as likely as walked on: extrapolate no
+    // further than max_extrapolate_s.
+    const int steps = since_match(t) + 1;
+    if (p_.max_extrapolate_s <= 0) return steps;
+    return std::min(steps, std::max(1, int(std::lround(p_.max_extrapolate_s / period_))));
+}
+
 Eigen::Vector2f Tracker::velocity_per_scan(const Track& t) const {
     if (p_.prediction == "kalman") return t.kf_x.tail<2>() * period_;
     if (p_.prediction == "history" && t.history.size() >= 3) {
@@ -102,7 +110,7 @@ void Tracker::predict(Track& t) {
     // The shift since the last person match, once per scan missed since then (4.5.1).
     const Eigen::Vector2f v = velocity_per_scan(t);
     t.predicted = t.centre;
-    t.predicted.head<2>() += v * float(since_match(t) + 1);
+    t.predicted.head<2>() += v * float(extrapolated_scans(t));
 }
 
 void Tracker::person_update(Track& t, const Object& o) {
@@ -276,7 +284,7 @@ std::vector<RoiSphere> Tracker::predicted_rois() const {
                                        t.kf_x(1) + t.kf_x(3) * period_, t.centre.z());
         } else {
             s.centre = t.centre;
-            s.centre.head<2>() += velocity_per_scan(t) * float(since_match(t) + 1);
+            s.centre.head<2>() += velocity_per_scan(t) * float(extrapolated_scans(t));
         }
         rois.push_back(s);
     }

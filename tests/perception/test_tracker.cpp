@@ -247,3 +247,21 @@ TEST_CASE("a track missed for more than report_missed scans is reported coasting
         }
     }
 }
+
+TEST_CASE("a prediction extrapolates the velocity for at most max_extrapolate_s",
+          "[perception][tracker]") {
+    // A walker at 1 m/s unseen for 15 scans: the paper's prediction walks on 1.5 m; with the
+    // cap at 1 s it stops 1 m on (an unseen person may have stopped as likely as walked on).
+    for (float cap : {0.f, 1.f}) {
+        TrackerParams p;
+        p.max_extrapolate_s = cap;
+        p.coast_occluded = false;
+        Tracker tr(p, 0.1f);
+        for (int i = 0; i < 5; ++i) tr.update({person_at(2.f + 0.1f * i, 0.f)}, kNothingHidden);
+        for (int i = 0; i < 14; ++i) tr.update({}, kNothingHidden);
+        const auto rois = tr.predicted_rois();  // for the 15th scan
+        REQUIRE(rois.size() == 1);
+        INFO("cap " << cap);
+        CHECK(rois[0].centre.x() == Approx(cap > 0 ? 2.4f + 1.0f : 2.4f + 1.5f).margin(0.01));
+    }
+}

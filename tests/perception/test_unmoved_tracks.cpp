@@ -22,7 +22,8 @@ TEST_CASE("only a track born after start-up that stays put for the set time is u
     // wall a person hid at start-up), #2 appears then too but walks 1 m, #3 stood there since
     // the model was built (the standing person of standing-start): only #1 is returned, and
     // only once it has been there 3 s.
-    BackgroundParams bp;  // default: 3 s, 0.3 m
+    BackgroundParams bp;
+    bp.absorb_unmoved_track_s = 3.0f;  // seconds at 10 Hz: 30 scans
     std::unordered_map<uint32_t, TrackOrigin> origins;
     std::vector<Track> tracks = {track_at(3, 2.f, 2.f, 1)};
     unmoved_tracks(tracks, /*model_ready=*/false, bp, 0.1f, origins);  // #3 seen while building

@@ -30,7 +30,7 @@ struct BackgroundParams {
     float absorb_tolerance = 0.05f;  // m, range change per scan still counted as "put"
     // A track born after the model is ready that stays within unmoved_radius of its birthplace
     // this long is a revealed surface, not a person: its object joins the model. 0 = never.
-    float absorb_unmoved_track_s = 3.0f;
+    float absorb_unmoved_track_s = 2.0f;
     float unmoved_radius = 0.3f;  // m
 };
 
@@ -97,8 +97,9 @@ struct TrackerParams {
     std::string assignment = "hungarian";
     bool gate_grows_with_missed = true;  // gate scales with (missed + 1), capped at 3x
     bool recover_updates_centre = true;  // a recovered object also moves the track (damped)
-    bool coast_occluded = true;  // a missed track hidden behind something closer does not age
-    int max_coast = 30;          // scans a hidden track may coast on top of max_missed
+    bool coast_occluded = true;      // a missed track hidden behind something closer does not age
+    int max_coast = 30;              // scans a hidden track may coast on top of max_missed
+    float max_extrapolate_s = 2.0f;  // s of constant velocity a prediction adds at most; 0 = no cap
     // A confirmed track missed for more scans than this is reported "coasting" (kept, but not
     // seen now) instead of "confirmed"; -1 reports every live confirmed track as confirmed.
     int report_missed = 2;

@@ -72,6 +72,7 @@ public:
 
 private:
     Eigen::Vector2f velocity_per_scan(const Track& t) const;
+    int extrapolated_scans(const Track& t) const;  // scans of velocity added to the centre
     void predict(Track& t);
     void person_update(Track& t, const Object& o);
     void recover_update(Track& t, const Object& o);
