@@ -167,11 +167,11 @@ pipeline:
     # recover_min_height: 0.3
     # recover_min_points: 5
     # Future-work options (thesis ch. 6), named; "paper" preset keeps the method as written.
-    # Defaults (measured best over the suite, tools/scenarios/RESULTS.md): last-shift
-    # prediction, hungarian assignment, growing gate, recovery moving the centre, occlusion
-    # coasting. The prediction is "shift" (last shift), "history" (fit over kept states) or
-    # "kalman"; the assignment is "gnn" or "hungarian".
-    # prediction: shift
+    # Defaults (measured best over the suite, tools/scenarios/RESULTS.md): constant-velocity
+    # Kalman prediction, hungarian assignment, growing gate, recovery moving the centre,
+    # occlusion coasting. The prediction is "shift" (last shift), "history" (fit over kept
+    # states) or "kalman"; the assignment is "gnn" or "hungarian".
+    # prediction: kalman
     # assignment: hungarian
     # gate scales with (missed + 1), capped at 3x
     # gate_grows_with_missed: true

@@ -95,7 +95,8 @@ void Tracker::predict(Track& t) {
         // Constant-velocity model: x += v dt, with white-acceleration process noise.
         const float dt = period_;
         Eigen::Matrix4f f = Eigen::Matrix4f::Identity();
-        f(0, 2) = f(1, 3) = dt;
+        // Past max_extrapolate_s unseen the position holds; the uncertainty still grows.
+        if (extrapolated_scans(t) == since_match(t) + 1) f(0, 2) = f(1, 3) = dt;
         const float q = p_.kalman_accel * p_.kalman_accel;
         Eigen::Matrix4f qm = Eigen::Matrix4f::Zero();
         const float dt2 = dt * dt, dt3 = dt2 * dt / 2, dt4 = dt2 * dt2 / 4;
@@ -280,8 +281,9 @@ std::vector<RoiSphere> Tracker::predicted_rois() const {
         RoiSphere s;
         s.radius = p_.roi_radius_m;
         if (p_.prediction == "kalman") {
-            s.centre = Eigen::Vector3f(t.kf_x(0) + t.kf_x(2) * period_,
-                                       t.kf_x(1) + t.kf_x(3) * period_, t.centre.z());
+            const float dt = extrapolated_scans(t) == since_match(t) + 1 ? period_ : 0.f;
+            s.centre = Eigen::Vector3f(t.kf_x(0) + t.kf_x(2) * dt, t.kf_x(1) + t.kf_x(3) * dt,
+                                       t.centre.z());
         } else {
             s.centre = t.centre;
             s.centre.head<2>() += velocity_per_scan(t) * float(extrapolated_scans(t));

@@ -35,8 +35,11 @@ const Tracker::OcclusionQuery kNothingHidden = [](const Eigen::Vector3f&) { retu
 
 TEST_CASE("a track is confirmed after 3 consecutive person classifications",
           "[perception][tracker]") {
-    // Scans 1 and 2 leave it tentative (reported only on request); scan 3 confirms it.
-    Tracker tr(TrackerParams{}, 0.1f);
+    // Scans 1 and 2 leave it tentative (reported only on request); scan 3 confirms it. With the
+    // paper's last-shift prediction it is reported exactly at its centroid, at 1 m/s.
+    TrackerParams p;
+    p.prediction = "shift";
+    Tracker tr(p, 0.1f);
     for (int i = 0; i < 2; ++i) {
         tr.update({person_at(3.f + 0.1f * i, 0.f)}, kNothingHidden);
         CHECK(confirmed(tr).empty());
@@ -231,6 +234,7 @@ TEST_CASE("a track missed for more than report_missed scans is reported coasting
     // paper preset (-1) reports every live confirmed track as confirmed at its last centre.
     for (int report_missed : {2, -1}) {
         TrackerParams p;
+        p.prediction = "shift";  // exact positions: the Kalman filter smooths them
         p.report_missed = report_missed;
         p.report_predicted = report_missed >= 0;
         Tracker tr(p, 0.1f);
@@ -254,6 +258,7 @@ TEST_CASE("a prediction extrapolates the velocity for at most max_extrapolate_s"
     // cap at 1 s it stops 1 m on (an unseen person may have stopped as likely as walked on).
     for (float cap : {0.f, 1.f}) {
         TrackerParams p;
+        p.prediction = "shift";
         p.max_extrapolate_s = cap;
         p.coast_occluded = false;
         Tracker tr(p, 0.1f);
@@ -263,5 +268,23 @@ TEST_CASE("a prediction extrapolates the velocity for at most max_extrapolate_s"
         REQUIRE(rois.size() == 1);
         INFO("cap " << cap);
         CHECK(rois[0].centre.x() == Approx(cap > 0 ? 2.4f + 1.0f : 2.4f + 1.5f).margin(0.01));
+    }
+    // The Kalman prediction holds its position past the cap too (its velocity estimate after 5
+    // scans is a little under 1 m/s, hence the margin).
+    for (float cap : {0.f, 1.f}) {
+        TrackerParams p;
+        p.prediction = "kalman";
+        p.max_extrapolate_s = cap;
+        p.coast_occluded = false;
+        Tracker tr(p, 0.1f);
+        for (int i = 0; i < 5; ++i) tr.update({person_at(2.f + 0.1f * i, 0.f)}, kNothingHidden);
+        for (int i = 0; i < 14; ++i) tr.update({}, kNothingHidden);
+        const auto rois = tr.predicted_rois();
+        REQUIRE(rois.size() == 1);
+        INFO("kalman cap " << cap << " at " << rois[0].centre.x());
+        if (cap > 0)
+            CHECK(rois[0].centre.x() < 2.4f + 1.05f);
+        else
+            CHECK(rois[0].centre.x() > 2.4f + 1.1f);
     }
 }

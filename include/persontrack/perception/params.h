@@ -89,11 +89,11 @@ struct TrackerParams {
     float recover_min_height = 0.3f;                                                       // m
     int recover_min_points = 5;
     // Future-work options (thesis ch. 6), named; "paper" preset keeps the method as written.
-    // Defaults (measured best over the suite, tools/scenarios/RESULTS.md): last-shift
-    // prediction, hungarian assignment, growing gate, recovery moving the centre, occlusion
+    // Defaults (measured best over the suite, tools/scenarios/RESULTS.md): constant-velocity
+    // Kalman prediction, hungarian assignment, growing gate, recovery moving the centre, occlusion
     // coasting. The prediction is "shift" (last shift), "history" (fit over kept states) or
     // "kalman"; the assignment is "gnn" or "hungarian".
-    std::string prediction = "shift";
+    std::string prediction = "kalman";
     std::string assignment = "hungarian";
     bool gate_grows_with_missed = true;  // gate scales with (missed + 1), capped at 3x
     bool recover_updates_centre = true;  // a recovered object also moves the track (damped)
