@@ -76,6 +76,11 @@ pipeline:
     # absorb_unmoved_track_s: 2.0
     # m
     # unmoved_radius: 0.3
+    # Persons walk into view: a track born after start-up is not reported before it has moved
+    # hold_unmoved_radius from where it appeared (a revealed corner's centroid jitters less).
+    # hold_unmoved_new_tracks: true
+    # m
+    # hold_unmoved_radius: 0.15
   segmentation:
     # m added to w_D (eq. 4.1) so voxels separated by one beam gap link
     # link_margin: 0.1

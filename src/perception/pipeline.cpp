@@ -208,6 +208,18 @@ struct Pipeline::State {
         }
     }
 
+    // Persons walk into view: a track born after start-up is reported once it has moved.
+    void hold_unmoved_new_tracks(FrameResult& out) const {
+        if (!params.background.hold_unmoved_new_tracks) return;
+        auto unmoved = [&](const TrackOutput& t) {
+            const auto it = track_origins.find(t.id);
+            return it != track_origins.end() && it->second.born_ready &&
+                   it->second.excursion <= params.background.hold_unmoved_radius;
+        };
+        out.tracks.erase(std::remove_if(out.tracks.begin(), out.tracks.end(), unmoved),
+                         out.tracks.end());
+    }
+
     // Within a track's ROI radius on the ground plane: a standing person's edges, the floor at
     // its feet and fragments outside this scan's object stay put too, yet are no background.
     bool near_track(const Eigen::Vector3f& c) const {
@@ -418,6 +430,7 @@ FrameResult Pipeline::process(const ScanPoints& scan) {
     s.track(scan, out);             // 4.5, predicting the ROIs of the next scan
     s.absorb_static(scan, out);     // adaptive background: what stays put and is no person joins
     s.absorb_unmoved_tracks(scan);  // ... and "persons" that appeared where they stand
+    s.hold_unmoved_new_tracks(out);
 
     out.background_ready = s.phase == Phase::Ready;
     out.background_voxels = s.background.size();

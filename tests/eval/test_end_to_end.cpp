@@ -96,11 +96,12 @@ TEST_CASE("e2e near-sensor: a person 1 m away, cut off by the field of view, is 
 
 TEST_CASE("e2e crowd: eight persons, pairs side by side, are told apart") {
     // Two pairs walk shoulder to shoulder: the chaining joins each pair, the head split must
-    // part them again. Without it recall was ~60 %; with it the first 12 s give ~93 %.
+    // part them again (recall was ~60 % without). A room corner revealed after start-up must not
+    // be reported as a person (new tracks that never moved are held, then absorbed).
     const auto m = replay_and_score(simulated("crowd", 120), "default").metrics;
     INFO(eval::metrics_text(m));
     CHECK(m.recall() >= 0.85);
-    CHECK(m.precision() >= 0.95);
+    CHECK(m.precision() >= 0.97);
     CHECK(m.mover_false_tracks == 0);
 }
 

@@ -32,6 +32,10 @@ struct BackgroundParams {
     // this long is a revealed surface, not a person: its object joins the model. 0 = never.
     float absorb_unmoved_track_s = 2.0f;
     float unmoved_radius = 0.3f;  // m
+    // Persons walk into view: a track born after start-up is not reported before it has moved
+    // hold_unmoved_radius from where it appeared (a revealed corner's centroid jitters less).
+    bool hold_unmoved_new_tracks = true;
+    float hold_unmoved_radius = 0.15f;  // m
 };
 
 struct SegmentationParams {
