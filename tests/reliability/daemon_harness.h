@@ -28,6 +28,15 @@
 
 namespace pt_rel {
 
+// Sanitizer builds run the daemon several times slower: there the tests send at half the rate
+// and accept scans the worker skipped (newest wins) as long as STATUS counts every one.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+constexpr double kSendRate = kSanitized ? 0.5 : 1.0;
+
 struct SimCapture {
     std::string pcap, meta;
     int frames = 0;

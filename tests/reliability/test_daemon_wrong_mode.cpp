@@ -32,10 +32,11 @@ ModeRun run_modes(const pt_rel::SimCapture& wrong, const pt_rel::SimCapture& rig
     pt_test::LineClient client(static_cast<uint16_t>(ports.tcp));
     REQUIRE(client.connected());
     auto send = [&](const pt_rel::SimCapture& cap, pt_rel::Stream& seen) {
-        pt_test::Child sender({pt_test::persontrack_bin(), "sensor-replay", cap.pcap, "--dest",
-                               "127.0.0.1", "--lidar-port", std::to_string(ports.lidar),
-                               "--imu-port", std::to_string(ports.imu), "--rate", "1"},
-                              (dir / "sender.log").string());
+        pt_test::Child sender(
+            {pt_test::persontrack_bin(), "sensor-replay", cap.pcap, "--dest", "127.0.0.1",
+             "--lidar-port", std::to_string(ports.lidar), "--imu-port", std::to_string(ports.imu),
+             "--rate", std::to_string(pt_rel::kSendRate)},
+            (dir / "sender.log").string());
         pt_rel::read_stream(client, seen, 60,
                             [&](const pt_rel::Stream&) { return sender.wait(0) >= 0; });
         CHECK(sender.wait(10) == 0);
@@ -77,7 +78,11 @@ void check_run(const ModeRun& run, const pt_rel::SimCapture& right, const std::s
     // Recovery: every frame of the right stream but the first is processed (the first may
     // still carry the last wrong frame's verdict), and tracks are found.
     CHECK(run.right.last_status["scans_mode_mismatch"].get<int>() <= dropped + 1);
-    CHECK(static_cast<int>(run.right.tracks.size()) >= right.frames - 1);
+    // Under sanitizers the slowed worker may skip scans (newest wins): counted ones only.
+    const int skipped = run.right.last_status["scans_dropped"].get<int>() -
+                        run.wrong.last_status["scans_dropped"].get<int>();
+    if (!pt_rel::kSanitized) CHECK(skipped == 0);
+    CHECK(static_cast<int>(run.right.tracks.size()) + skipped >= right.frames - 1);
     int with_tracks = 0;
     for (const auto& [fid, j] : run.right.tracks) with_tracks += !j["tracks"].empty();
     CHECK(with_tracks > 0);
