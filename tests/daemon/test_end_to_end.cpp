@@ -86,16 +86,23 @@ TEST_CASE("live loopback: daemon tracks equal the offline replay, no loss, SIGTE
     CHECK(version["proto_major"] == 1);
     CHECK(version["timestamp_mode"] == "TIME_FROM_INTERNAL_OSC");
 
-    pt_test::Child sender(
-        {pt_test::persontrack_bin(), "sensor-replay", cap.pcap, "--dest", "127.0.0.1",
-         "--lidar-port", std::to_string(ports.lidar), "--imu-port", std::to_string(ports.imu)},
-        (dir / "sender.log").string());
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    // A sanitized worker is 10-20x slower: send at a quarter of the rate so it still takes every
+    // scan (the test is about equal tracks and no loss, not about speed).
+    const std::string rate = "0.25";
+#else
+    const std::string rate = "1";
+#endif
+    pt_test::Child sender({pt_test::persontrack_bin(), "sensor-replay", cap.pcap, "--dest",
+                           "127.0.0.1", "--lidar-port", std::to_string(ports.lidar), "--imu-port",
+                           std::to_string(ports.imu), "--rate", rate},
+                          (dir / "sender.log").string());
 
     std::map<int, json> live;  // frame_id -> TRACKS
     json last_status;
     client.set_timeout(3.0);
     // Read until every frame of the capture arrived and a STATUS line followed the last one.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (std::chrono::steady_clock::now() < deadline && client.read_line(line)) {
         const json j = json::parse(line);
         const bool sender_done = sender.wait(0) >= 0;
