@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "daemon/line_client.h"
+#include "daemon/loopback_daemon.h"
 #include "daemon/process.h"
 #include "persontrack/sim/scenario.h"
 #include "persontrack/sim/simulator.h"
@@ -42,23 +43,12 @@ const Capture& sim_capture(int frames) {
 
 std::vector<std::string> daemon_args(const std::string& meta,
                                      const std::string& log_level = "info") {
-    return {pt_test::persontrackd_bin(), "--set", "sensor.metadata=" + meta,       "--set",
-            "sensor.bind=127.0.0.1",     "--set", "sensor.lidar_port=0",           "--set",
-            "sensor.imu_port=0",         "--set", "output.tcp.listen=127.0.0.1:0", "--set",
-            "log.level=" + log_level};
+    return pt_test::loopback_daemon_args(meta, {"--set", "log.level=" + log_level});
 }
 
-struct Ports {
-    int lidar = -1, imu = -1, tcp = -1;
-};
+using pt_test::Ports;
 
-Ports wait_ports(pt_test::Child& d) {
-    Ports p;
-    p.tcp = d.wait_log_int(R"(track stream on tcp \S+ \(port (\d+)\))", 10);
-    p.lidar = d.wait_log_int(R"(receiving lidar on \S+:(\d+),)", 10);
-    p.imu = d.wait_log_int(R"(imu on \S+:(\d+))", 10);
-    return p;
-}
+Ports wait_ports(pt_test::Child& d) { return pt_test::wait_ports(d, 10); }
 
 }  // namespace
 
@@ -159,18 +149,6 @@ long rss_growth_bound_kb() {
     return e && std::atol(e) > 0 ? std::atol(e) : 20 * 1024;
 }
 
-// Under AddressSanitizer freed memory sits in a quarantine (256 MB by default) before reuse,
-// so the child gets a small one: after warm-up its RSS is flat again and the same bound holds.
-std::vector<std::string> bounded_quarantine_env() {
-#if defined(__SANITIZE_ADDRESS__)
-    const char* old = std::getenv("ASAN_OPTIONS");
-    return {"ASAN_OPTIONS=" + std::string(old ? old : "") + (old && *old ? ":" : "") +
-            "quarantine_size_mb=8:thread_local_quarantine_size_kb=256"};
-#else
-    return {};
-#endif
-}
-
 std::vector<std::string> read_lines(const std::string& path) {
     std::ifstream in(path);
     std::vector<std::string> out;
@@ -196,7 +174,7 @@ TEST_CASE("16 clients, one never reading: the 15 others get every line, memory s
                  "output.tcp.disconnect_dropped=100", "--set", "output.tcp.send_buffer_bytes=8192",
                  "--set", "output.tcp.queue_lines=64", "--set", "output.status_interval_s=0.25",
                  "--set", "output.file.path=" + all, "--set", "log.level=info"});
-    pt_test::Child daemon(args, (dir / "daemon.log").string(), bounded_quarantine_env());
+    pt_test::Child daemon(args, (dir / "daemon.log").string(), pt_test::sanitizer_child_env());
     const int tcp = daemon.wait_log_int(R"(track stream on tcp \S+ \(port (\d+)\))", 10);
     REQUIRE(tcp > 0);
 

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "daemon/line_client.h"
+#include "daemon/loopback_daemon.h"
 #include "daemon/process.h"
 #include "persontrack/exit_codes.h"
 #include "support/paths.h"
@@ -90,21 +91,8 @@ std::string sensor_json() {
 }
 
 std::vector<std::string> daemon_args(const std::string& host, const std::string& metadata) {
-    return {pt_test::persontrackd_bin(),
-            "--set",
-            "sensor.host=" + host,
-            "--set",
-            "sensor.metadata=" + metadata,
-            "--set",
-            "sensor.bind=127.0.0.1",
-            "--set",
-            "sensor.lidar_port=0",
-            "--set",
-            "sensor.imu_port=0",
-            "--set",
-            "sensor.http_timeout_s=3",
-            "--set",
-            "output.tcp.listen=127.0.0.1:0"};
+    return pt_test::loopback_daemon_args(
+        metadata, {"--set", "sensor.host=" + host, "--set", "sensor.http_timeout_s=3"});
 }
 
 // The daemon's log line carrying the fatal error (spdlog "critical").

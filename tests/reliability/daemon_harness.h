@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "daemon/line_client.h"
+#include "daemon/loopback_daemon.h"
 #include "daemon/process.h"
 #include "persontrack/sim/scenario.h"
 #include "persontrack/sim/simulator.h"
@@ -62,48 +63,17 @@ inline const SimCapture& sim_capture(const std::string& scenario, const std::str
 // persontrackd on loopback with free ports; extra "--set" pairs or flags appended.
 inline std::vector<std::string> daemon_args(const std::string& meta,
                                             const std::vector<std::string>& extra = {}) {
-    std::vector<std::string> a = {pt_test::persontrackd_bin(),
-                                  "--set",
-                                  "sensor.metadata=" + meta,
-                                  "--set",
-                                  "sensor.bind=127.0.0.1",
-                                  "--set",
-                                  "sensor.lidar_port=0",
-                                  "--set",
-                                  "sensor.imu_port=0",
-                                  "--set",
-                                  "output.tcp.listen=127.0.0.1:0",
-                                  "--set",
-                                  "output.status_interval_s=0.25",
-                                  "--set",
-                                  "log.level=info"};
+    std::vector<std::string> a = pt_test::loopback_daemon_args(
+        meta, {"--set", "output.status_interval_s=0.25", "--set", "log.level=info"});
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
 }
 
-struct Ports {
-    int lidar = -1, imu = -1, tcp = -1;
-};
+using pt_test::Ports;
 
-inline Ports wait_ports(pt_test::Child& d) {
-    Ports p;
-    p.tcp = d.wait_log_int(R"(track stream on tcp \S+ \(port (\d+)\))", 20);
-    p.lidar = d.wait_log_int(R"(receiving lidar on \S+:(\d+),)", 20);
-    p.imu = d.wait_log_int(R"(imu on \S+:(\d+))", 20);
-    return p;
-}
+inline Ports wait_ports(pt_test::Child& d) { return pt_test::wait_ports(d, 20); }
 
-// Under AddressSanitizer freed memory waits in a 256 MB quarantine before reuse: the child gets
-// a small one so that its RSS after warm-up says what the daemon itself keeps.
-inline std::vector<std::string> child_env() {
-#if defined(__SANITIZE_ADDRESS__)
-    const char* old = std::getenv("ASAN_OPTIONS");
-    return {"ASAN_OPTIONS=" + std::string(old ? old : "") + (old && *old ? ":" : "") +
-            "quarantine_size_mb=8:thread_local_quarantine_size_kb=256"};
-#else
-    return {};
-#endif
-}
+inline std::vector<std::string> child_env() { return pt_test::sanitizer_child_env(); }
 
 // Open file descriptors of a process (a leak shows as a growing count).
 inline int fd_count(pid_t pid) {
