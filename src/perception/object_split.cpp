@@ -101,26 +101,24 @@ std::vector<Eigen::Vector2f> find_heads(const ScanPoints& scan, const VoxelSet& 
 namespace {
 // Replaces objects[i] by one object per seed, each voxel going to the nearest seed.
 void split_at(const ScanPoints& scan, const VoxelSet& set,
-              const std::vector<Eigen::Vector2f>& heads, size_t i, std::vector<Object>& objects) {
-    {
-        std::vector<Object> parts(heads.size());
-        for (int vi : objects[i].voxels) {
-            const Eigen::Vector2f c = set.voxels[size_t(vi)].mean.head<2>();
-            size_t best = 0;
-            for (size_t h = 1; h < heads.size(); ++h)
-                if ((heads[h] - c).squaredNorm() < (heads[best] - c).squaredNorm()) best = h;
-            parts[best].voxels.push_back(vi);
-        }
-        bool first = true;
-        for (Object& part : parts) {
-            if (part.voxels.empty()) continue;
-            describe_object(scan, set, part);
-            if (first) {
-                objects[i] = std::move(part);
-                first = false;
-            } else {
-                objects.push_back(std::move(part));
-            }
+              const std::vector<Eigen::Vector2f>& seeds, size_t i, std::vector<Object>& objects) {
+    std::vector<Object> parts(seeds.size());
+    for (int vi : objects[i].voxels) {
+        const Eigen::Vector2f c = set.voxels[size_t(vi)].mean.head<2>();
+        size_t best = 0;
+        for (size_t h = 1; h < seeds.size(); ++h)
+            if ((seeds[h] - c).squaredNorm() < (seeds[best] - c).squaredNorm()) best = h;
+        parts[best].voxels.push_back(vi);
+    }
+    bool first = true;
+    for (Object& part : parts) {
+        if (part.voxels.empty()) continue;
+        describe_object(scan, set, part);
+        if (first) {
+            objects[i] = std::move(part);
+            first = false;
+        } else {
+            objects.push_back(std::move(part));
         }
     }
 }

@@ -276,10 +276,11 @@ struct Pipeline::State {
         SegmentationParams seg = params.segmentation;
         seg.split_persons = seg.split_persons && split_persons;
         make_objects(scan, voxels, geom, seg, objects);
-        // Two tracks predicted inside one object: persons crossing, merged for this scan.
-        std::vector<Eigen::Vector3f> predicted;
-        for (const RoiSphere& r : rois) predicted.push_back(r.centre);
-        if (split_persons) split_by_tracks(scan, voxels, seg, predicted, objects);
+        if (seg.split_persons) {  // two tracks predicted inside one object: persons crossing
+            std::vector<Eigen::Vector3f> predicted;
+            for (const RoiSphere& r : rois) predicted.push_back(r.centre);
+            split_by_tracks(scan, voxels, seg, predicted, objects);
+        }
         out.objects = int(objects.size());
         out.timings.segmentation = ms_since(t0);
     }

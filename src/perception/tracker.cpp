@@ -70,6 +70,10 @@ int Tracker::extrapolated_scans(const Track& t) const {
     return std::min(steps, std::max(1, int(std::lround(p_.max_extrapolate_s / period_))));
 }
 
+bool Tracker::extrapolating(const Track& t) const {
+    return extrapolated_scans(t) == since_match(t) + 1;
+}
+
 Eigen::Vector2f Tracker::velocity_per_scan(const Track& t) const {
     if (p_.prediction == "kalman") return t.kf_x.tail<2>() * period_;
     if (p_.prediction == "history" && t.history.size() >= 3) {
@@ -96,7 +100,7 @@ void Tracker::predict(Track& t) {
         const float dt = period_;
         Eigen::Matrix4f f = Eigen::Matrix4f::Identity();
         // Past max_extrapolate_s unseen the position holds; the uncertainty still grows.
-        if (extrapolated_scans(t) == since_match(t) + 1) f(0, 2) = f(1, 3) = dt;
+        if (extrapolating(t)) f(0, 2) = f(1, 3) = dt;
         const float q = p_.kalman_accel * p_.kalman_accel;
         Eigen::Matrix4f qm = Eigen::Matrix4f::Zero();
         const float dt2 = dt * dt, dt3 = dt2 * dt / 2, dt4 = dt2 * dt2 / 4;
@@ -281,7 +285,7 @@ std::vector<RoiSphere> Tracker::predicted_rois() const {
         RoiSphere s;
         s.radius = p_.roi_radius_m;
         if (p_.prediction == "kalman") {
-            const float dt = extrapolated_scans(t) == since_match(t) + 1 ? period_ : 0.f;
+            const float dt = extrapolating(t) ? period_ : 0.f;
             s.centre = Eigen::Vector3f(t.kf_x(0) + t.kf_x(2) * dt, t.kf_x(1) + t.kf_x(3) * dt,
                                        t.centre.z());
         } else {

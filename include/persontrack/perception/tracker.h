@@ -73,6 +73,7 @@ public:
 private:
     Eigen::Vector2f velocity_per_scan(const Track& t) const;
     int extrapolated_scans(const Track& t) const;  // scans of velocity added to the centre
+    bool extrapolating(const Track& t) const;      // this scan still adds velocity (not capped)
     void predict(Track& t);
     void person_update(Track& t, const Object& o);
     void recover_update(Track& t, const Object& o);
