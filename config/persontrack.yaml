@@ -197,6 +197,13 @@ pipeline:
     # kalman_accel: 2.0
     # m, measurement noise of a person centroid
     # kalman_meas: 0.08
+    # Re-identification: a track confirmed within revive_radius_m of where a lost track was last
+    # seen, at most revive_s after it was deleted and within revive_height_m of its mean height,
+    # continues the lost track's id. 0 s turns it off.
+    # revive_s: 15.0
+    # revive_radius_m: 2.0
+    # 0 = any height
+    # revive_height_m: 0.2
   # also fill FrameResult::tentative
   # report_tentative: false
   # ROIs add points in front of the background only

@@ -32,6 +32,7 @@ PipelineParams preset_params(const std::string& name) {
     p.tracker.report_missed = -1;
     p.tracker.max_extrapolate_s = 0;
     p.tracker.report_predicted = false;
+    p.tracker.revive_s = 0;
     return p;
 }
 

@@ -211,10 +211,14 @@ struct Pipeline::State {
     // Persons walk into view: a track born after start-up is reported once it has moved.
     void hold_unmoved_new_tracks(FrameResult& out) const {
         if (!params.background.hold_unmoved_new_tracks) return;
-        auto unmoved = [&](const TrackOutput& t) {
-            const auto it = track_origins.find(t.id);
-            return it != track_origins.end() && it->second.born_ready &&
-                   it->second.excursion <= params.background.hold_unmoved_radius;
+        auto unmoved = [&](const TrackOutput& out_track) {
+            for (const Track& t : tracker.tracks()) {
+                if (t.id != out_track.id) continue;
+                const auto it = track_origins.find(t.birth_id);
+                return it != track_origins.end() && it->second.born_ready &&
+                       it->second.excursion <= params.background.hold_unmoved_radius;
+            }
+            return false;
         };
         out.tracks.erase(std::remove_if(out.tracks.begin(), out.tracks.end(), unmoved),
                          out.tracks.end());

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "persontrack/perception/assignment.h"
+#include "persontrack/perception/track_revival.h"
 
 namespace persontrack::perception {
 
@@ -29,6 +30,7 @@ void Tracker::set_params(const TrackerParams& params, float frame_period_s) {
 
 void Tracker::reset() {
     tracks_.clear();
+    lost_.clear();
     scan_ = 0;
 }
 
@@ -51,14 +53,44 @@ void Tracker::skip_scans(int n) {
         t.missed += n;
         t.coasting = false;
     }
+    delete_eliminated();
+}
+
+void Tracker::delete_eliminated() {
+    forget_lost(lost_, scan_, period_, p_);
+    for (const Track& t : tracks_)
+        if (t.confirmed && p_.revive_s > 0 && eliminated(t) && walked(t))
+            lost_.push_back({t.id, t.centre.head<2>(), kept_height(t), scan_});
     tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
                                  [&](const Track& t) { return eliminated(t); }),
                   tracks_.end());
 }
 
+void Tracker::revive_confirmed(const std::vector<uint32_t>& confirmed_now,
+                               std::vector<uint32_t>* object_track) {
+    if (confirmed_now.empty() || lost_.empty()) return;
+    std::vector<size_t> which;
+    for (size_t i = 0; i < tracks_.size(); ++i)
+        if (std::find(confirmed_now.begin(), confirmed_now.end(), tracks_[i].id) !=
+            confirmed_now.end())
+            which.push_back(i);
+    std::vector<size_t> used_lost;
+    for (const Revival& r : revivals(lost_, tracks_, which, scan_, period_, p_)) {
+        Track& t = tracks_[r.track];
+        if (object_track)
+            std::replace(object_track->begin(), object_track->end(), t.id, lost_[r.lost].id);
+        t.id = lost_[r.lost].id;
+        used_lost.push_back(r.lost);
+    }
+    std::sort(used_lost.rbegin(), used_lost.rend());
+    for (size_t li : used_lost) lost_.erase(lost_.begin() + std::ptrdiff_t(li));
+}
+
 float Tracker::gate_for(const Track& t) const {
     float g = p_.gate_m * period_ / kReferencePeriod;
-    if (p_.gate_grows_with_missed) g *= float(std::min(since_match(t) + 1, 3));
+    // Scans hidden behind something do not widen it: the person is still behind it, and a wide
+    // gate there takes whoever walks past the occluder.
+    if (p_.gate_grows_with_missed) g *= float(std::min(t.missed + 1, 3));
     return g;
 }
 
@@ -204,22 +236,25 @@ void Tracker::update(const std::vector<Object>& objects, const OcclusionQuery& o
                                        : assign_greedy(cost, nt, np, max_gate);
     std::vector<char> used(objects.size(), 0);
     std::vector<char> matched(size_t(nt), 0);
+    std::vector<uint32_t> confirmed_now;
     for (int a = 0; a < nt; ++a) {
         if (match[size_t(a)] < 0) continue;
         const int oi = persons[size_t(match[size_t(a)])];
-        person_update(tracks_[size_t(a)], objects[size_t(oi)]);
+        Track& t = tracks_[size_t(a)];
+        person_update(t, objects[size_t(oi)]);
+        if (!t.confirmed && t.hits >= p_.confirm_hits) {
+            t.confirmed = true;
+            confirmed_now.push_back(t.id);
+        }
         used[size_t(oi)] = 1;
         matched[size_t(a)] = 1;
-        if (object_track) (*object_track)[size_t(oi)] = tracks_[size_t(a)].id;
+        if (object_track) (*object_track)[size_t(oi)] = t.id;
     }
     // Recover by distance (Alg. 3) for confirmed tracks without a person match.
     const float rgate = p_.recover_gate_m * period_ / kReferencePeriod;
     for (int a = 0; a < nt; ++a) {
         Track& t = tracks_[size_t(a)];
-        if (matched[size_t(a)]) {
-            if (!t.confirmed && t.hits >= p_.confirm_hits) t.confirmed = true;
-            continue;
-        }
+        if (matched[size_t(a)]) continue;
         bool recovered = false;
         if (t.confirmed) {
             int best = -1;
@@ -251,9 +286,7 @@ void Tracker::update(const std::vector<Object>& objects, const OcclusionQuery& o
         ++t.missed;
     }
     // Elimination: unconfirmed tracks that can no longer reach the threshold, lost tracks.
-    tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
-                                 [&](const Track& t) { return eliminated(t); }),
-                  tracks_.end());
+    delete_eliminated();
     // Track creation: a person object no track took (and no track already sits on).
     for (int oi : persons) {
         if (used[size_t(oi)]) continue;
@@ -263,7 +296,7 @@ void Tracker::update(const std::vector<Object>& objects, const OcclusionQuery& o
             if (bev(t.centre, o.centroid) <= gate_for(t)) near_track = true;
         if (near_track) continue;
         Track t;
-        t.id = next_id_++;
+        t.id = t.birth_id = next_id_++;
         t.scans = 1;
         t.centre = o.centroid;
         t.predicted = o.centroid;
@@ -272,10 +305,14 @@ void Tracker::update(const std::vector<Object>& objects, const OcclusionQuery& o
         person_update(t, o);
         t.shift.setZero();
         t.history.back().shift.setZero();
-        if (t.hits >= p_.confirm_hits) t.confirmed = true;
+        if (t.hits >= p_.confirm_hits) {
+            t.confirmed = true;
+            confirmed_now.push_back(t.id);
+        }
         if (object_track) (*object_track)[size_t(oi)] = t.id;
         tracks_.push_back(std::move(t));
     }
+    revive_confirmed(confirmed_now, object_track);
 }
 
 std::vector<RoiSphere> Tracker::predicted_rois() const {

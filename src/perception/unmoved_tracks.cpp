@@ -11,14 +11,14 @@ std::vector<uint32_t> unmoved_tracks(const std::vector<Track>& tracks, bool mode
     std::vector<uint32_t> unmoved;
     std::unordered_map<uint32_t, TrackOrigin> live;  // forget the origins of deleted tracks
     for (const Track& t : tracks) {
-        const auto it = origins.find(t.id);
+        const auto it = origins.find(t.birth_id);
         TrackOrigin o =
             it != origins.end() ? it->second : TrackOrigin{t.centre.head<2>(), 0.f, model_ready};
         o.excursion = std::max(o.excursion, (t.centre.head<2>() - o.at).norm());
         if (bp.absorb_unmoved_track_s > 0 && o.born_ready && o.excursion <= bp.unmoved_radius &&
             float(t.scans) * frame_period_s >= bp.absorb_unmoved_track_s)
             unmoved.push_back(t.id);
-        live.emplace(t.id, o);
+        live.emplace(t.birth_id, o);
     }
     origins.swap(live);
     return unmoved;

@@ -288,3 +288,74 @@ TEST_CASE("a prediction extrapolates the velocity for at most max_extrapolate_s"
             CHECK(rois[0].centre.x() > 2.4f + 1.1f);
     }
 }
+
+namespace {
+
+// A person walks 2 m along x, then is gone for `absent` scans (deleted after 20), then a person
+// of height `h` appears at `back` and walks on: the confirmed track's id, and the first id.
+std::pair<uint32_t, uint32_t> leave_and_return(const TrackerParams& p, int absent,
+                                               Eigen::Vector2f back, float h = 1.6f,
+                                               bool walks = true) {
+    Tracker tr(p, 0.1f);
+    for (int i = 0; i <= 20; ++i)
+        tr.update({person_at(walks ? 2.f + 0.1f * i : 4.f, 0.f)}, kNothingHidden);
+    const uint32_t first = confirmed(tr).at(0).id;
+    for (int i = 0; i < absent; ++i) tr.update({}, kNothingHidden);
+    REQUIRE(confirmed(tr).empty());
+    for (int i = 0; i < 5; ++i) {
+        Object o = person_at(back.x() - 0.1f * i, back.y());
+        o.height = h;
+        tr.update({o}, kNothingHidden);
+    }
+    return {confirmed(tr).at(0).id, first};
+}
+
+}  // namespace
+
+TEST_CASE("a person who leaves and comes back where they left keeps their id",
+          "[perception][tracker][revive]") {
+    // Gone 8 s (a doorway), back 0.4 m from where last seen: the same id, and no id is given
+    // twice (the track is continued, not a new one named alike).
+    const TrackerParams p;
+    REQUIRE(p.revive_s >= 10.f);
+    const auto [back_id, first] = leave_and_return(p, 80, {4.2f, 0.3f});
+    CHECK(back_id == first);
+    // The paper preset has no re-identification: a new id.
+    TrackerParams paper = preset_params("paper").tracker;
+    const auto [paper_back, paper_first] = leave_and_return(paper, 80, {4.2f, 0.3f});
+    CHECK(paper_back > paper_first);
+}
+
+TEST_CASE("a track is not revived too late, too far, at another height, or if it never walked",
+          "[perception][tracker][revive]") {
+    TrackerParams p;
+    p.revive_s = 5.f;
+    p.revive_radius_m = 1.f;
+    p.revive_height_m = 0.2f;
+    // Each row changes one condition against the revived case (deleted after 20 missed scans,
+    // back at once 0.4 m away at the same height). 90 scans absent: 7 s after the deletion.
+    CHECK(leave_and_return(p, 20, {4.2f, 0.3f}).first ==
+          leave_and_return(p, 20, {4.2f, 0.3f}).second);
+    auto new_id = [](std::pair<uint32_t, uint32_t> r) { return r.first > r.second; };
+    CHECK(new_id(leave_and_return(p, 90, {4.2f, 0.3f})));               // 7 s after deletion
+    CHECK(new_id(leave_and_return(p, 20, {4.2f, 1.5f})));               // 1.5 m away
+    CHECK(new_id(leave_and_return(p, 20, {4.2f, 0.3f}, 1.2f)));         // 0.4 m shorter
+    CHECK(new_id(leave_and_return(p, 20, {4.2f, 0.3f}, 1.6f, false)));  // a surface, never moved
+}
+
+TEST_CASE("one lost track revives one new track, the nearest", "[perception][tracker][revive]") {
+    // One person lost at x = 4; two persons appear, at 0.3 m and 1.2 m from there: the near one
+    // continues the lost id, the other gets a fresh one.
+    Tracker tr(TrackerParams{}, 0.1f);
+    for (int i = 0; i <= 20; ++i) tr.update({person_at(2.f + 0.1f * i, 0.f)}, kNothingHidden);
+    const uint32_t first = confirmed(tr).at(0).id;
+    for (int i = 0; i < 30; ++i) tr.update({}, kNothingHidden);
+    for (int i = 0; i < 4; ++i)
+        tr.update({person_at(5.2f, 0.f), person_at(4.3f, 0.f)}, kNothingHidden);
+    const auto c = confirmed(tr);
+    REQUIRE(c.size() == 2);
+    const auto& near = c[0].x < c[1].x ? c[0] : c[1];
+    const auto& far = c[0].x < c[1].x ? c[1] : c[0];
+    CHECK(near.id == first);
+    CHECK(far.id > first);
+}

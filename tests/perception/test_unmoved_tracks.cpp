@@ -8,7 +8,7 @@ using namespace persontrack::perception;
 namespace {
 Track track_at(uint32_t id, float x, float y, int scans) {
     Track t;
-    t.id = id;
+    t.id = t.birth_id = id;
     t.confirmed = true;
     t.centre = Eigen::Vector3f(x, y, 0.f);
     t.scans = scans;

@@ -23,7 +23,9 @@ TEST_CASE(
     "track id",
     "[soak][daemon]") {
     // Proves no slow leak (memory, descriptors: the capture is reopened every loop) and that
-    // track ids only grow across loops, tracker resets and dropped scans.
+    // track ids only grow across loops, tracker resets and dropped scans. Re-identification is
+    // off: by design it gives a walker who comes back (here: the loop's start) the id they had,
+    // which seen from the stream cannot be told from an id handed to a new track.
     const int frames = soak_frames();
     const int warmup = std::min(1000, frames / 3);
     const auto& cap = pt_rel::sim_capture("demo-512x10", "512x10", 40);
@@ -31,7 +33,8 @@ TEST_CASE(
     pt_test::Child daemon(
         pt_rel::daemon_args(cap.meta,
                             {"--replay", cap.pcap, "--rate", "max", "--loop", "--set",
-                             "output.tcp.queue_lines=8192", "--set", "output.status_interval_s=1"}),
+                             "output.tcp.queue_lines=8192", "--set", "output.status_interval_s=1",
+                             "--set", "pipeline.tracker.revive_s=0"}),
         (dir / "daemon.log").string(), pt_rel::child_env());
     const int tcp = daemon.wait_log_int(R"(track stream on tcp \S+ \(port (\d+)\))", 20);
     REQUIRE(tcp > 0);

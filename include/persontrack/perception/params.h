@@ -110,6 +110,12 @@ struct TrackerParams {
     bool report_predicted = true;  // a missed track is reported where it is predicted to be
     float kalman_accel = 2.0f;     // m/s^2, process noise of the constant-velocity Kalman filter
     float kalman_meas = 0.08f;     // m, measurement noise of a person centroid
+    // Re-identification: a track confirmed within revive_radius_m of where a lost track was last
+    // seen, at most revive_s after it was deleted and within revive_height_m of its mean height,
+    // continues the lost track's id. 0 s turns it off.
+    float revive_s = 15.0f;
+    float revive_radius_m = 2.0f;
+    float revive_height_m = 0.2f;  // 0 = any height
 };
 
 struct PipelineParams {

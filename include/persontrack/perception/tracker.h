@@ -25,6 +25,7 @@ struct TrackRecord {  // one kept past state
 
 struct Track {
     uint32_t id = 0;
+    uint32_t birth_id = 0;  // the id it was created with (a revived track takes another)
     bool confirmed = false;
     bool coasting = false;            // missed, but hidden behind something closer
     int hits = 0;                     // person classifications assigned (within the confirm window)
@@ -39,6 +40,13 @@ struct Track {
     Eigen::Vector4f kf_x{0, 0, 0, 0};  // Kalman state x, y, vx, vy (m, m/s)
     Eigen::Matrix4f kf_p = Eigen::Matrix4f::Identity();
     Eigen::Vector3f predicted{0, 0, 0};  // where it is expected in the current scan
+};
+
+struct LostTrack {  // a confirmed track deleted for missed scans, kept to revive
+    uint32_t id = 0;
+    Eigen::Vector2f at{0, 0};  // ground-plane centre of its last person match
+    float height = 0;          // m, mean over its kept states
+    int scan = 0;              // tracker scan it was deleted in
 };
 
 struct RoiSphere {
@@ -80,10 +88,15 @@ private:
     bool loosely_person(const Object& o) const;
     TrackOutput to_output(const Track& t) const;
     bool eliminated(const Track& t) const;
+    void delete_eliminated();  // lost confirmed tracks are kept in lost_ to be revived
+    // Tracks confirmed this scan (by id) that revive a lost track take its id.
+    void revive_confirmed(const std::vector<uint32_t>& confirmed_now,
+                          std::vector<uint32_t>* object_track);
 
     TrackerParams p_;
     float period_ = 0.1f;
     std::vector<Track> tracks_;
+    std::vector<LostTrack> lost_;
     uint32_t next_id_ = 1;
     int scan_ = 0;
 };
