@@ -77,10 +77,11 @@ pipeline:
     # m
     # unmoved_radius: 0.3
     # Persons walk into view: a track born after start-up is not reported before it has moved
-    # hold_unmoved_radius from where it appeared (a revealed corner's centroid jitters less).
+    # hold_unmoved_radius from where it appeared (a revealed corner's centroid jitters less: up
+    # to ~0.2 m when persons pass in front of it; a walker is past that when confirmed).
     # hold_unmoved_new_tracks: true
     # m
-    # hold_unmoved_radius: 0.15
+    # hold_unmoved_radius: 0.2
   segmentation:
     # m added to w_D (eq. 4.1) so voxels separated by one beam gap link
     # link_margin: 0.1

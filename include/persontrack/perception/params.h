@@ -33,9 +33,10 @@ struct BackgroundParams {
     float absorb_unmoved_track_s = 2.0f;
     float unmoved_radius = 0.3f;  // m
     // Persons walk into view: a track born after start-up is not reported before it has moved
-    // hold_unmoved_radius from where it appeared (a revealed corner's centroid jitters less).
+    // hold_unmoved_radius from where it appeared (a revealed corner's centroid jitters less:
+    // up to ~0.2 m when persons pass in front of it; a walker is past that when confirmed).
     bool hold_unmoved_new_tracks = true;
-    float hold_unmoved_radius = 0.15f;  // m
+    float hold_unmoved_radius = 0.2f;  // m
 };
 
 struct SegmentationParams {
