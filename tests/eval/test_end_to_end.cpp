@@ -54,10 +54,10 @@ struct Run {
     std::string tracks;
 };
 
-Run replay_and_score(const Capture& c, const std::string& preset, double rate = 0) {
+Run replay_and_score(const Capture& c, const perception::PipelineParams& params, double rate = 0) {
     daemon::ReplayOptions o;
     o.pcap_path = c.pcap;  // metadata found beside it by name
-    o.params = perception::preset_params(preset);
+    o.params = params;
     o.rate = rate;
     o.virtual_clock = true;
     o.zero_latency = true;
@@ -67,6 +67,10 @@ Run replay_and_score(const Capture& c, const std::string& preset, double rate = 
         [&](const perception::FrameResult&, const std::string& line) { r.tracks += line + "\n"; });
     r.metrics = eval::score(eval::read_truth(c.truth), eval::parse_tracks(r.tracks, "replay"));
     return r;
+}
+
+Run replay_and_score(const Capture& c, const std::string& preset, double rate = 0) {
+    return replay_and_score(c, perception::preset_params(preset), rate);
 }
 
 // The issue-5 targets for the default preset on a scenario with persons in it.
@@ -103,6 +107,22 @@ TEST_CASE("e2e crowd: eight persons, pairs side by side, are told apart") {
     CHECK(m.recall() >= 0.85);
     CHECK(m.precision() >= 0.97);
     CHECK(m.mover_false_tracks == 0);
+}
+
+TEST_CASE("e2e two-persons: each person who leaves through a doorway and comes back keeps the id") {
+    // Person 2 leaves by the south doorway at ~11 s and is back at ~23 s, person 1 leaves by the
+    // north one and is back at ~31 s: both tracks are long deleted by then. Re-identification
+    // gives each the id it had (0 switches); with it off each return is a switch.
+    const Capture& c = simulated("two-persons", 330);
+    const auto m = replay_and_score(c, "default").metrics;
+    INFO(eval::metrics_text(m));
+    CHECK(m.id_switches == 0);
+    CHECK(m.precision() >= 0.99);
+    perception::PipelineParams off = perception::preset_params("default");
+    off.tracker.revive_s = 0;
+    const auto without = replay_and_score(c, off).metrics;
+    INFO("without re-identification: " << eval::metrics_text(without));
+    CHECK(without.id_switches == 2);
 }
 
 TEST_CASE("e2e empty: no confirmed track in an empty room") {
