@@ -12,6 +12,7 @@
 #include "persontrack/ouster/xyz_lut.h"
 #include "persontrack/sim/render.h"
 #include "persontrack/sim/simulator.h"
+#include "render_input_error.h"
 #include "render_labels.h"
 
 namespace persontrack::cli {
@@ -157,21 +158,8 @@ int run_render(const RenderOptions& o) {
                               << frame_id << "\n";
             }
         }
-    } catch (const sim::ScenarioError& e) {
-        std::cerr << "persontrack render: " << e.what() << "\n";
-        return kExitDataErr;
-    } catch (const ouster::MetadataError& e) {
-        std::cerr << "persontrack render: " << e.what() << "\n";
-        return kExitDataErr;
-    } catch (const io::PcapError& e) {
-        std::cerr << "persontrack render: " << e.what() << "\n";
-        return kExitDataErr;
-    } catch (const std::invalid_argument& e) {
-        std::cerr << "persontrack render: " << e.what() << "\n";
-        return kExitNoInput;
-    } catch (const std::domain_error& e) {
-        std::cerr << "persontrack render: " << e.what() << "\n";
-        return kExitDataErr;
+    } catch (const std::exception&) {
+        return render_input_error(std::current_exception());
     }
     sim::draw_points(canvas, xyz);
     if (o.trail) draw_trail(canvas, all_truth);

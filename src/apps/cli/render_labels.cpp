@@ -13,6 +13,7 @@
 #include "persontrack/ouster/xyz_lut.h"
 #include "persontrack/perception/pipeline.h"
 #include "persontrack/sim/simulator.h"
+#include "render_input_error.h"
 
 namespace persontrack::cli {
 namespace {
@@ -108,18 +109,8 @@ int run_render_labels(const LabelRenderOptions& o) {
             frames = feed_scenario(o, period, each);
         else
             feed_capture(o, period, each);
-    } catch (const sim::ScenarioError& e) {
-        std::cerr << "persontrack render: " << e.what() << "\n";
-        return kExitDataErr;
-    } catch (const ouster::MetadataError& e) {
-        std::cerr << "persontrack render: " << e.what() << "\n";
-        return kExitDataErr;
-    } catch (const io::PcapError& e) {
-        std::cerr << "persontrack render: " << e.what() << "\n";
-        return kExitDataErr;
-    } catch (const std::invalid_argument& e) {
-        std::cerr << "persontrack render: " << e.what() << "\n";
-        return kExitNoInput;
+    } catch (const std::exception&) {
+        return render_input_error(std::current_exception());
     }
     if (scans == 0) {
         std::cerr << "persontrack render: " << o.input << ": no complete scan\n";
