@@ -27,15 +27,26 @@ void compare_on_clean_parts(const Recording& rec, const Run& fault, const std::s
     require_within_two_points(score_on(rec, clean_run(), keep), score_on(rec, fault, keep));
 }
 
+// Compares the faulted run with the clean run over every frame.
+void compare_on_all_frames(const Recording& rec, const Run& fault) {
+    require_within_two_points(score_on(rec, clean_run(), all_frames(rec)),
+                              score_on(rec, fault, all_frames(rec)));
+}
+
+// Every frame came out of the batcher whole and was processed: nothing was lost for good.
+void check_every_frame_whole(const Recording& rec, const Run& r) {
+    CHECK(r.processed.size() == size_t(rec.frames));
+    CHECK(r.counters.complete_scans == uint64_t(rec.frames));
+    CHECK(r.counters.lost_columns == 0);
+}
+
 }  // namespace
 
 // The reference itself: every frame assembled whole and processed, nothing counted as lost.
 TEST_CASE("clean run: every frame complete and processed") {
     const Recording& rec = baseline();
     const Run& r = clean_run();
-    CHECK(r.processed.size() == size_t(rec.frames));
-    CHECK(r.counters.complete_scans == uint64_t(rec.frames));
-    CHECK(r.counters.lost_columns == 0);
+    check_every_frame_whole(rec, r);
     CHECK(r.counters.late_packets == 0);
     CHECK(r.unknown_frames == 0);
     const eval::Metrics m = score_on(rec, r, all_frames(rec));
@@ -69,8 +80,7 @@ TEST_CASE("fault: 5 % random packet loss") {
     CHECK(r.counters.late_packets == 0);
     // Loss touches almost every frame, so "clean parts" would be nearly empty: compare the whole
     // run instead, which is the stricter test.
-    require_within_two_points(score_on(rec, clean_run(), all_frames(rec)),
-                              score_on(rec, r, all_frames(rec)));
+    compare_on_all_frames(rec, r);
 }
 
 // Neighbouring packets swapped (20 % of pairs), including across frame boundaries: the
@@ -89,12 +99,9 @@ TEST_CASE("fault: reordered packets (neighbours swapped)") {
         }
     REQUIRE(boundary_swaps > 0);  // the hard case is exercised
     const Run r = run(rec, faulted);
-    CHECK(r.processed.size() == size_t(rec.frames));
-    CHECK(r.counters.complete_scans == uint64_t(rec.frames));
-    CHECK(r.counters.lost_columns == 0);
+    check_every_frame_whole(rec, r);
     CHECK(r.counters.late_packets == 0);
-    require_within_two_points(score_on(rec, clean_run(), all_frames(rec)),
-                              score_on(rec, r, all_frames(rec)));
+    compare_on_all_frames(rec, r);
 }
 
 // 10 % of packets sent twice: a duplicate either rewrites the same columns or arrives after
@@ -113,13 +120,10 @@ TEST_CASE("fault: duplicated packets") {
         }
     }
     const Run r = run(rec, faulted);
-    CHECK(r.processed.size() == size_t(rec.frames));
-    CHECK(r.counters.complete_scans == uint64_t(rec.frames));
-    CHECK(r.counters.lost_columns == 0);
+    check_every_frame_whole(rec, r);
     CHECK(r.counters.packets + r.counters.late_packets == faulted.size());
     CHECK(r.counters.late_packets <= dups);
-    require_within_two_points(score_on(rec, clean_run(), all_frames(rec)),
-                              score_on(rec, r, all_frames(rec)));
+    compare_on_all_frames(rec, r);
 }
 
 // One second with no packet at all (mid-run): the frames inside are gone, the two at its edges
