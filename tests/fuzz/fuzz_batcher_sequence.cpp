@@ -29,9 +29,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                                      LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL};
     SensorInfo info;
     info.udp_profile_lidar = profiles[data[0] & 3];
-    info.pixels_per_column = 16;   // small frames keep each run fast; layout logic is the same
-    info.columns_per_frame = 128;  // 8 packets a frame: ops reach many frames, recovery is cheap
-    info.columns_per_packet = 16;
+    // Small packets and frames keep each run fast (4x fewer bytes to build, check and decode than
+    // 16-column packets); the batcher's logic is the same for any size the metadata allows, and
+    // fuzz_lidar_packet covers the 16-column layouts.
+    info.pixels_per_column = 16;
+    info.columns_per_frame = 32;  // 8 packets a frame: ops reach many frames, recovery is cheap
+    info.columns_per_packet = 4;
     info.pixel_shift_by_row.assign(16, 0);
     const bool crc = (data[0] & 4) != 0;
     ScanBatcher batcher(info);
