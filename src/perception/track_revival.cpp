@@ -9,6 +9,10 @@ namespace persontrack::perception {
 
 namespace {
 constexpr float kWalkedM = 0.3f;  // a kept centre this far from the last one: it walked
+
+bool expired(const LostTrack& l, int scan, float frame_period_s, const TrackerParams& p) {
+    return float(scan - l.scan) * frame_period_s > p.revive_s;
+}
 }  // namespace
 
 float kept_height(const Track& t) {
@@ -37,8 +41,7 @@ std::vector<Revival> revivals(const std::vector<LostTrack>& lost, const std::vec
         for (size_t li = 0; li < lost.size(); ++li) {
             const LostTrack& l = lost[li];
             const float d = (l.at - first_seen).norm();
-            if (float(scan - l.scan) * frame_period_s > p.revive_s || d > p.revive_radius_m)
-                continue;
+            if (expired(l, scan, frame_period_s, p) || d > p.revive_radius_m) continue;
             if (p.revive_height_m > 0 && std::abs(l.height - height) > p.revive_height_m) continue;
             fits.push_back({d, Revival{ti, li}});
         }
@@ -57,11 +60,10 @@ std::vector<Revival> revivals(const std::vector<LostTrack>& lost, const std::vec
 
 void forget_lost(std::vector<LostTrack>& lost, int scan, float frame_period_s,
                  const TrackerParams& p) {
-    lost.erase(std::remove_if(lost.begin(), lost.end(),
-                              [&](const LostTrack& l) {
-                                  return float(scan - l.scan) * frame_period_s > p.revive_s;
-                              }),
-               lost.end());
+    lost.erase(
+        std::remove_if(lost.begin(), lost.end(),
+                       [&](const LostTrack& l) { return expired(l, scan, frame_period_s, p); }),
+        lost.end());
 }
 
 }  // namespace persontrack::perception

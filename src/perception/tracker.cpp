@@ -15,7 +15,8 @@ constexpr float kReferencePeriod = 0.1f;  // the thesis's gates are given at 10 
 float bev(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
     return (a.head<2>() - b.head<2>()).norm();
 }
-// Scans since the last person match, hidden ones included: what prediction and gate grow with.
+// Scans since the last person match, hidden ones included: what prediction grows with (the gate
+// grows with the missed ones only).
 int since_match(const Track& t) { return t.missed + t.coasted; }
 }  // namespace
 
@@ -236,16 +237,18 @@ void Tracker::update(const std::vector<Object>& objects, const OcclusionQuery& o
                                        : assign_greedy(cost, nt, np, max_gate);
     std::vector<char> used(objects.size(), 0);
     std::vector<char> matched(size_t(nt), 0);
-    std::vector<uint32_t> confirmed_now;
+    std::vector<uint32_t> confirmed_now;  // ids, to revive lost tracks once all are updated
+    auto confirm_if_due = [&](Track& t) {
+        if (t.confirmed || t.hits < p_.confirm_hits) return;
+        t.confirmed = true;
+        confirmed_now.push_back(t.id);
+    };
     for (int a = 0; a < nt; ++a) {
         if (match[size_t(a)] < 0) continue;
         const int oi = persons[size_t(match[size_t(a)])];
         Track& t = tracks_[size_t(a)];
         person_update(t, objects[size_t(oi)]);
-        if (!t.confirmed && t.hits >= p_.confirm_hits) {
-            t.confirmed = true;
-            confirmed_now.push_back(t.id);
-        }
+        confirm_if_due(t);
         used[size_t(oi)] = 1;
         matched[size_t(a)] = 1;
         if (object_track) (*object_track)[size_t(oi)] = t.id;
@@ -305,10 +308,7 @@ void Tracker::update(const std::vector<Object>& objects, const OcclusionQuery& o
         person_update(t, o);
         t.shift.setZero();
         t.history.back().shift.setZero();
-        if (t.hits >= p_.confirm_hits) {
-            t.confirmed = true;
-            confirmed_now.push_back(t.id);
-        }
+        confirm_if_due(t);
         if (object_track) (*object_track)[size_t(oi)] = t.id;
         tracks_.push_back(std::move(t));
     }

@@ -20,8 +20,8 @@ struct TrackOrigin {
 };
 
 // Follows every track's excursion from where it was first seen (origins, by Track::birth_id, is
-// the state kept between scans) and returns the tracks born after the model was ready that stayed within
-// bp.unmoved_radius for bp.absorb_unmoved_track_s seconds. None when that is 0.
+// the state kept between scans) and returns the tracks born after the model was ready that
+// stayed within bp.unmoved_radius for bp.absorb_unmoved_track_s seconds. None when that is 0.
 std::vector<uint32_t> unmoved_tracks(const std::vector<Track>& tracks, bool model_ready,
                                      const BackgroundParams& bp, float frame_period_s,
                                      std::unordered_map<uint32_t, TrackOrigin>& origins);
