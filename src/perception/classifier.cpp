@@ -9,6 +9,9 @@ namespace persontrack::perception {
 
 namespace {
 constexpr float kPi = 3.14159265358979f;
+// A box corner shows two faces of at least 4 voxels each; fewer voxels at right angles are as
+// likely a narrow body's front and side (a person half hidden by a door jamb).
+constexpr int kMinCornerVoxels = 8;
 float wrap(float a) {
     while (a > kPi) a -= 2 * kPi;
     while (a < -kPi) a += 2 * kPi;
@@ -96,7 +99,7 @@ int normals_vote(const Object& o, const VoxelSet& set, const ClassifierParams& p
                       (p.wall_flatness <= 0 || rms <= p.wall_flatness * std::max(o.width, 0.1f));
     if (p.normals_rotation_invariant && !flat) s = std::min(s, p.normals_share);
     // A box seen across a corner shows two perpendicular walls: as wall-like as one wall.
-    if (p.normals_rotation_invariant && used >= 4 && wsum > 0.7 * used) {
+    if (p.normals_rotation_invariant && used >= kMinCornerVoxels && wsum > 0.7 * used) {
         const float box = float(std::hypot(c4, s4) / wsum);
         s = std::max(s, box * float(wsum / total));
     }

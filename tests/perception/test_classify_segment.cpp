@@ -242,3 +242,44 @@ TEST_CASE("two tracks predicted inside one object split it", "[perception][segme
     REQUIRE(right);
     CHECK(left != right);
 }
+
+namespace {
+// Voxels on two perpendicular faces meeting at (4, 0): `along_x` on the face facing -y,
+// `along_y` on the face facing -x, stacked in 0.3 m rows; the object holds all of them.
+Object corner_object(int along_x, int along_y, VoxelSet& set) {
+    set.clear();
+    auto add = [&](const Eigen::Vector3f& mean, const Eigen::Vector3f& normal) {
+        SuperVoxel v;
+        v.centre = v.mean = mean;
+        v.normal = normal;
+        v.count = 10;
+        set.voxels.push_back(v);
+    };
+    for (int i = 0; i < along_x; ++i)
+        add({4.f + 0.3f * float(i / 2 + 1), 0.f, -0.9f + 0.4f * float(i % 2)}, {0, -1, 0});
+    for (int i = 0; i < along_y; ++i)
+        add({4.f, 0.3f * float(i / 2 + 1), -0.9f + 0.4f * float(i % 2)}, {-1, 0, 0});
+    Object o;
+    for (int i = 0; i < int(set.voxels.size()); ++i) o.voxels.push_back(i);
+    o.width = 0.3f * float(std::max(along_x, along_y) / 2 + 1);
+    return o;
+}
+}  // namespace
+
+TEST_CASE("normals: a box corner votes wall, a few voxels at right angles do not",
+          "[perception][classify]") {
+    // Two faces at right angles are as wall-like as one face when each has a wall's worth of
+    // voxels (5 + 3 here). A half-hidden person in a doorway shows its front and side in 4 + 2
+    // voxels: that is no box, and the normals must not object to it.
+    const ClassifierParams p = preset_params("default").classifier;
+    VoxelSet set;
+    float share = 0, rms = 0;
+    const Object box = corner_object(5, 3, set);
+    CHECK(normals_vote(box, set, p, &share, &rms) == -1);
+    INFO("box share " << share << " rms " << rms);
+    CHECK(rms > p.wall_plane_rms);  // not flat: only the corner rule can call it a wall
+    const Object body = corner_object(4, 2, set);
+    CHECK(normals_vote(body, set, p, &share, &rms) == 0);
+    INFO("body share " << share << " rms " << rms);
+    CHECK(share <= p.normals_share);
+}
