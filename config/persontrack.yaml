@@ -109,6 +109,13 @@ pipeline:
     # split_head_separation: 0.3
     # m the top heights must dip between two heads
     # split_head_dip: 0.2
+    # A person against a desk or beside a cart chains into one object too long for a person; an
+    # object that is no person gives up the column around its top if the rest is low.
+    # split_furniture: true
+    # m around the top's ground position
+    # furniture_column_radius: 0.35
+    # m the top must rise above the rest of the object
+    # furniture_rise: 0.5
   classifier:
     # m, tallest person
     # max_height: 2.3

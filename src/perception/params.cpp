@@ -29,6 +29,7 @@ PipelineParams preset_params(const std::string& name) {
     p.tracker.coast_occluded = false;
     p.classifier.shadow_weight = 1.0f;
     p.segmentation.split_persons = false;
+    p.segmentation.split_furniture = false;
     p.tracker.report_missed = -1;
     p.tracker.max_extrapolate_s = 0;
     p.tracker.report_predicted = false;

@@ -8,6 +8,7 @@
 
 #include "persontrack/perception/background_model.h"
 #include "persontrack/perception/classifier.h"
+#include "persontrack/perception/furniture_split.h"
 #include "persontrack/perception/object_split.h"
 #include "persontrack/perception/person_column.h"
 #include "persontrack/perception/scan_geometry.h"
@@ -75,7 +76,7 @@ struct Pipeline::State {
         mark_ground(voxels, floor_z, params.voxel);
         out.timings.voxelize = ms_since(t0);
         segment_objects(scan, out, /*split_persons=*/false);  // heads of static things are none
-        classify_objects(out, /*full_scan=*/true);
+        classify_objects(scan, out, /*full_scan=*/true);
         background.clear();
         person_memory.clear();
         add_non_person_voxels(scan, /*keep_near_tracks=*/false);
@@ -289,7 +290,7 @@ struct Pipeline::State {
         out.timings.segmentation = ms_since(t0);
     }
 
-    void classify_objects(FrameResult& out, bool full_scan) {
+    void classify_objects(const ScanPoints& scan, FrameResult& out, bool full_scan) {
         const auto t0 = Clock::now();
         GroundContext ground;
         ground.floor_z = floor_z;
@@ -297,9 +298,29 @@ struct Pipeline::State {
         if (!geom.altitude.empty())
             ground.lowest_elevation = *std::min_element(geom.altitude.begin(), geom.altitude.end());
         classify(objects, voxels, params.classifier, full_scan, ground);
+        if (split_furniture(scan, ground))
+            classify(objects, voxels, params.classifier, full_scan, ground);
         out.persons = int(std::count_if(objects.begin(), objects.end(),
                                         [](const Object& o) { return o.person; }));
         out.timings.classification = ms_since(t0);
+    }
+
+    // An object too long for a person whose top is a person's column: a person against a desk.
+    bool split_furniture(const ScanPoints& scan, const GroundContext& ground) {
+        if (!params.segmentation.split_furniture) return false;
+        bool split = false;
+        const size_t n = objects.size();
+        for (size_t i = 0; i < n; ++i) {
+            if (objects[i].person || objects[i].votes.shape > 0) continue;
+            Object column, rest;
+            if (!split_rising_column(scan, voxels, objects[i], params.segmentation, column, rest))
+                continue;
+            if (shape_vote(column, params.classifier, ground) < 0) continue;
+            objects[i] = std::move(column);
+            objects.push_back(std::move(rest));
+            split = true;
+        }
+        return split;
     }
 
     // 4.5: track update, recovery, elimination, then the ROIs predicted for the next scan.
@@ -422,10 +443,10 @@ FrameResult Pipeline::process(const ScanPoints& scan) {
     if (s.phase == Phase::Create) {
         s.create_background(scan, out);  // 4.2.1: full scan voxelized, segmented, classified
     } else {
-        s.detect_movement(scan, out);        // 4.2.2 + predicted ROIs (4.5.3)
-        s.voxelize_moving(scan, out);        // 4.1 on the regions of interest
-        s.segment_objects(scan, out, true);  // 4.3
-        s.classify_objects(out, false);      // 4.4
+        s.detect_movement(scan, out);          // 4.2.2 + predicted ROIs (4.5.3)
+        s.voxelize_moving(scan, out);          // 4.1 on the regions of interest
+        s.segment_objects(scan, out, true);    // 4.3
+        s.classify_objects(scan, out, false);  // 4.4
         if (s.phase == Phase::Calibrate) s.calibrate_background(scan, out);
     }
     // Scans that never reached us (packet loss, a silent sensor) are missed scans for tracking.

@@ -54,6 +54,11 @@ struct SegmentationParams {
     float split_head_band = 0.45f;       // m below the object's top where heads are looked for
     float split_head_separation = 0.3f;  // m, closest two heads
     float split_head_dip = 0.2f;         // m the top heights must dip between two heads
+    // A person against a desk or beside a cart chains into one object too long for a person;
+    // an object that is no person gives up the column around its top if the rest is low.
+    bool split_furniture = true;
+    float furniture_column_radius = 0.35f;  // m around the top's ground position
+    float furniture_rise = 0.5f;            // m the top must rise above the rest of the object
 };
 
 struct ClassifierParams {
