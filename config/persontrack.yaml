@@ -212,6 +212,15 @@ pipeline:
     # revive_radius_m: 2.0
     # 0 = any height
     # revive_height_m: 0.2
+    # A confirmed track unmatched this long (hidden where the person vanished) is revived like a
+    # lost one: the new track takes its id and it goes. 0 = only deleted tracks are revived.
+    # revive_stale_s: 2.0
+    # Such a hidden track is revived farther than revive_radius_m when it was unseen long enough
+    # for a person walking at this speed to get there (behind the occluder, they walked on).
+    # revive_speed_mps: 1.2
+    # A track missed last scan also matches persons near where it was last seen, not only near
+    # its prediction: a hidden person may have stopped or turned back.
+    # match_last_seen: true
   # also fill FrameResult::tentative
   # report_tentative: false
   # ROIs add points in front of the background only

@@ -34,6 +34,7 @@ PipelineParams preset_params(const std::string& name) {
     p.tracker.max_extrapolate_s = 0;
     p.tracker.report_predicted = false;
     p.tracker.revive_s = 0;
+    p.tracker.match_last_seen = false;
     return p;
 }
 

@@ -41,7 +41,11 @@ std::vector<Revival> revivals(const std::vector<LostTrack>& lost, const std::vec
         for (size_t li = 0; li < lost.size(); ++li) {
             const LostTrack& l = lost[li];
             const float d = (l.at - first_seen).norm();
-            if (expired(l, scan, frame_period_s, p) || d > p.revive_radius_m) continue;
+            // A hidden person walks on: the longer unseen, the farther (a deleted one left).
+            const float unseen_s = float(scan - l.seen) * frame_period_s;
+            const float reach = l.live ? std::max(p.revive_radius_m, p.revive_speed_mps * unseen_s)
+                                       : p.revive_radius_m;
+            if (expired(l, scan, frame_period_s, p) || d > reach) continue;
             if (p.revive_height_m > 0 && std::abs(l.height - height) > p.revive_height_m) continue;
             fits.push_back({d, Revival{ti, li}});
         }

@@ -18,6 +18,12 @@ float bev(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
 // Scans since the last person match, hidden ones included: what prediction grows with (the gate
 // grows with the missed ones only).
 int since_match(const Track& t) { return t.missed + t.coasted; }
+// A track unseen for a while is matched where it is predicted or where it was last seen: the
+// person may have stood or turned back behind what hid them.
+float match_distance(const Track& t, const Object& o, bool last_seen_too) {
+    const float d = bev(t.predicted, o.centroid);
+    return last_seen_too && since_match(t) > 0 ? std::min(d, bev(t.centre, o.centroid)) : d;
+}
 }  // namespace
 
 Tracker::Tracker(const TrackerParams& params, float frame_period_s) {
@@ -61,7 +67,8 @@ void Tracker::delete_eliminated() {
     forget_lost(lost_, scan_, period_, p_);
     for (const Track& t : tracks_)
         if (t.confirmed && p_.revive_s > 0 && eliminated(t) && walked(t))
-            lost_.push_back({t.id, t.centre.head<2>(), kept_height(t), scan_});
+            lost_.push_back(
+                {t.id, t.centre.head<2>(), kept_height(t), scan_, scan_ - since_match(t)});
     tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
                                  [&](const Track& t) { return eliminated(t); }),
                   tracks_.end());
@@ -69,19 +76,38 @@ void Tracker::delete_eliminated() {
 
 void Tracker::revive_confirmed(const std::vector<uint32_t>& confirmed_now,
                                std::vector<uint32_t>* object_track) {
-    if (confirmed_now.empty() || lost_.empty()) return;
+    if (confirmed_now.empty() || p_.revive_s <= 0) return;
+    auto is_new = [&](uint32_t id) {
+        return std::find(confirmed_now.begin(), confirmed_now.end(), id) != confirmed_now.end();
+    };
+    // Lost tracks, then live ones unseen for revive_stale_s: a hidden track left standing where
+    // the person vanished is as good as lost once someone of its height turns up near it.
+    std::vector<LostTrack> candidates = lost_;
+    const size_t n_lost = candidates.size();
+    const int stale = p_.revive_stale_s > 0 ? int(std::ceil(p_.revive_stale_s / period_)) : 0;
+    for (const Track& t : tracks_)
+        if (stale > 0 && t.confirmed && !is_new(t.id) && since_match(t) >= stale && walked(t))
+            candidates.push_back(
+                {t.id, t.centre.head<2>(), kept_height(t), scan_, scan_ - since_match(t), true});
+    if (candidates.empty()) return;
     std::vector<size_t> which;
     for (size_t i = 0; i < tracks_.size(); ++i)
-        if (std::find(confirmed_now.begin(), confirmed_now.end(), tracks_[i].id) !=
-            confirmed_now.end())
-            which.push_back(i);
+        if (is_new(tracks_[i].id)) which.push_back(i);
+    std::vector<std::pair<uint32_t, uint32_t>> renames;  // new track id -> id it continues
+    std::vector<uint32_t> taken_over;                    // live stale tracks it replaces
     std::vector<size_t> used_lost;
-    for (const Revival& r : revivals(lost_, tracks_, which, scan_, period_, p_)) {
-        Track& t = tracks_[r.track];
-        if (object_track)
-            std::replace(object_track->begin(), object_track->end(), t.id, lost_[r.lost].id);
-        t.id = lost_[r.lost].id;
-        used_lost.push_back(r.lost);
+    for (const Revival& r : revivals(candidates, tracks_, which, scan_, period_, p_)) {
+        renames.push_back({tracks_[r.track].id, candidates[r.lost].id});
+        if (r.lost < n_lost)
+            used_lost.push_back(r.lost);
+        else
+            taken_over.push_back(candidates[r.lost].id);
+    }
+    for (uint32_t id : taken_over) drop(id);
+    for (const auto& [from, to] : renames) {
+        for (Track& t : tracks_)
+            if (t.id == from) t.id = to;
+        if (object_track) std::replace(object_track->begin(), object_track->end(), from, to);
     }
     std::sort(used_lost.rbegin(), used_lost.rend());
     for (size_t li : used_lost) lost_.erase(lost_.begin() + std::ptrdiff_t(li));
@@ -228,7 +254,8 @@ void Tracker::update(const std::vector<Object>& objects, const OcclusionQuery& o
         const float g = gate_for(tracks_[size_t(a)]);
         max_gate = std::max(max_gate, g);
         for (int b = 0; b < np; ++b) {
-            const float d = bev(tracks_[size_t(a)].predicted, objects[size_t(persons[b])].centroid);
+            const float d =
+                match_distance(tracks_[size_t(a)], objects[size_t(persons[b])], p_.match_last_seen);
             if (d <= g) cost[size_t(a) * np + b] = d;
         }
     }

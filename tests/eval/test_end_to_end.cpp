@@ -102,11 +102,20 @@ TEST_CASE("e2e crowd: eight persons, pairs side by side, are told apart") {
     // Two pairs walk shoulder to shoulder: the chaining joins each pair, the head split must
     // part them again (recall was ~60 % without). A room corner revealed after start-up must not
     // be reported as a person (new tracks that never moved are held, then absorbed).
-    const auto m = replay_and_score(simulated("crowd", 120), "default").metrics;
+    const Capture& c = simulated("crowd", 120);
+    const auto m = replay_and_score(c, "default").metrics;
     INFO(eval::metrics_text(m));
     CHECK(m.recall() >= 0.85);
     CHECK(m.precision() >= 0.97);
     CHECK(m.mover_false_tracks == 0);
+    // Person 2, hidden behind person 7 from ~8 s, steps out 2.5 m from where their track was
+    // left standing (at ~10 s): the new track takes that hidden track's id (revive_stale_s).
+    CHECK(m.id_switches == 0);
+    perception::PipelineParams off = perception::preset_params("default");
+    off.tracker.revive_stale_s = 0;
+    const auto without = replay_and_score(c, off).metrics;
+    INFO("without taking over hidden tracks: " << eval::metrics_text(without));
+    CHECK(without.id_switches == 1);
 }
 
 TEST_CASE("e2e two-persons: each person who leaves through a doorway and comes back keeps the id") {

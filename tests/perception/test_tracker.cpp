@@ -359,3 +359,61 @@ TEST_CASE("one lost track revives one new track, the nearest", "[perception][tra
     CHECK(near.id == first);
     CHECK(far.id > first);
 }
+
+TEST_CASE("a track hidden where the person vanished is continued by their new track farther on",
+          "[perception][tracker][revive]") {
+    // A walker is hidden for 3 s (coasting, so not deleted) and reappears 3 m further on, out of
+    // the track's gate: the new track confirmed there continues the hidden one's id, which goes.
+    // Each switched off, the person gets a new id: no takeover at all, or none beyond 2 m.
+    const Tracker::OcclusionQuery hidden = [](const Eigen::Vector3f&) { return true; };
+    struct Outcome {
+        size_t tracks;  // live ones
+        bool same_id;   // a confirmed track carries the walker's first id at the new place
+    };
+    auto run = [&](const TrackerParams& p) {
+        Tracker tr(p, 0.1f);
+        for (int i = 0; i <= 10; ++i) tr.update({person_at(2.f + 0.1f * i, 0.f)}, hidden);
+        const uint32_t first = confirmed(tr).at(0).id;
+        for (int i = 0; i < 30; ++i) tr.update({}, hidden);
+        REQUIRE(tr.tracks().size() == 1);  // coasting, not deleted
+        for (int i = 0; i < 3; ++i) tr.update({person_at(6.f + 0.1f * i, 0.f)}, hidden);
+        bool same = false;
+        for (const auto& c : confirmed(tr)) same |= c.id == first && c.x > 5.5f;
+        return Outcome{tr.tracks().size(), same};
+    };
+    const TrackerParams p;
+    REQUIRE(p.revive_stale_s <= 3.f);
+    const Outcome revived = run(p);
+    CHECK(revived.tracks == 1);
+    CHECK(revived.same_id);
+    TrackerParams off = p;
+    off.revive_stale_s = 0;  // the hidden track stays beside the new one
+    CHECK(run(off).tracks == 2);
+    CHECK_FALSE(run(off).same_id);
+    TrackerParams near_only = p;
+    near_only.revive_speed_mps = 0;  // revive_radius_m (2 m) only: 3 m is too far
+    CHECK(run(near_only).tracks == 2);
+    CHECK_FALSE(run(near_only).same_id);
+}
+
+TEST_CASE("a track missed for a scan takes the person back where it last saw them",
+          "[perception][tracker]") {
+    // A walker at 1 m/s is missed for 5 scans and reappears standing where last seen: 0.5 m
+    // behind the prediction, outside the 0.5 m gate the paper measures from the prediction.
+    // With match_last_seen the track takes them back. Without, it misses them, and no track
+    // can start on them either, since the old one sits there: the person is not tracked.
+    for (bool last_seen : {true, false}) {
+        TrackerParams p;
+        p.prediction = "shift";
+        p.gate_grows_with_missed = false;
+        p.match_last_seen = last_seen;
+        Tracker tr(p, 0.1f);
+        for (int i = 0; i < 6; ++i) tr.update({person_at(2.f + 0.1f * i, 0.f)}, kNothingHidden);
+        for (int i = 0; i < 5; ++i) tr.update({}, kNothingHidden);
+        tr.update({person_at(2.55f, 0.f)}, kNothingHidden);
+        INFO("match_last_seen " << last_seen);
+        REQUIRE(tr.tracks().size() == 1);
+        CHECK(tr.tracks()[0].missed == (last_seen ? 0 : 6));
+        CHECK((tr.tracks()[0].centre.x() == Approx(2.55f)) == last_seen);
+    }
+}

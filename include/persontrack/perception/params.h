@@ -122,6 +122,15 @@ struct TrackerParams {
     float revive_s = 15.0f;
     float revive_radius_m = 2.0f;
     float revive_height_m = 0.2f;  // 0 = any height
+    // A confirmed track unmatched this long (hidden where the person vanished) is revived like a
+    // lost one: the new track takes its id and it goes. 0 = only deleted tracks are revived.
+    float revive_stale_s = 2.0f;
+    // Such a hidden track is revived farther than revive_radius_m when it was unseen long enough
+    // for a person walking at this speed to get there (behind the occluder, they walked on).
+    float revive_speed_mps = 1.2f;
+    // A track missed last scan also matches persons near where it was last seen, not only near
+    // its prediction: a hidden person may have stopped or turned back.
+    bool match_last_seen = true;
 };
 
 struct PipelineParams {

@@ -42,11 +42,13 @@ struct Track {
     Eigen::Vector3f predicted{0, 0, 0};  // where it is expected in the current scan
 };
 
-struct LostTrack {  // a confirmed track deleted for missed scans, kept to revive
+struct LostTrack {  // a confirmed track deleted for missed scans (or long hidden), to revive
     uint32_t id = 0;
     Eigen::Vector2f at{0, 0};  // ground-plane centre of its last person match
     float height = 0;          // m, mean over its kept states
     int scan = 0;              // tracker scan it was deleted in
+    int seen = 0;              // tracker scan of its last person match
+    bool live = false;         // not deleted: hidden for revive_stale_s, so maybe still walking on
 };
 
 struct RoiSphere {
