@@ -127,6 +127,14 @@ TEST_CASE("e2e two-persons: each person who leaves through a doorway and comes b
     INFO(eval::metrics_text(m));
     CHECK(m.id_switches == 0);
     CHECK(m.precision() >= 0.99);
+    // Person 2 stands against a desk at start-up: split off it, they are tracked from frame 2;
+    // merged with it, not until they step away (~9 frames, 2 points of recall, later).
+    CHECK(m.recall() >= 0.93);
+    perception::PipelineParams merged = perception::preset_params("default");
+    merged.segmentation.split_furniture = false;
+    const auto with_desk = replay_and_score(c, merged).metrics;
+    INFO("without the furniture split: " << eval::metrics_text(with_desk));
+    CHECK(with_desk.recall() <= m.recall() - 0.015);
     perception::PipelineParams off = perception::preset_params("default");
     off.tracker.revive_s = 0;
     const auto without = replay_and_score(c, off).metrics;
