@@ -31,6 +31,12 @@ std::vector<TrackOutput> confirmed(const Tracker& t) {
 
 const Tracker::OcclusionQuery kNothingHidden = [](const Eigen::Vector3f&) { return false; };
 
+// A walker at 1 m/s (0.1 m a scan) from x = 2 for `seen` scans, then `unseen` empty scans.
+void walk_then_vanish(Tracker& tr, int seen, int unseen) {
+    for (int i = 0; i < seen; ++i) tr.update({person_at(2.f + 0.1f * i, 0.f)}, kNothingHidden);
+    for (int i = 0; i < unseen; ++i) tr.update({}, kNothingHidden);
+}
+
 }  // namespace
 
 TEST_CASE("a track is confirmed after 3 consecutive person classifications",
@@ -192,8 +198,7 @@ TEST_CASE("prediction options follow a constant-velocity walker through misses",
         p.prediction = pred;
         p.gate_grows_with_missed = true;
         Tracker tr(p, 0.1f);
-        for (int i = 0; i < 6; ++i) tr.update({person_at(2.f + 0.1f * i, 0.f)}, kNothingHidden);
-        for (int i = 0; i < 4; ++i) tr.update({}, kNothingHidden);
+        walk_then_vanish(tr, 6, 4);
         const auto rois = tr.predicted_rois();
         REQUIRE(rois.size() == 1);
         INFO(pred);
@@ -262,8 +267,7 @@ TEST_CASE("a prediction extrapolates the velocity for at most max_extrapolate_s"
         p.max_extrapolate_s = cap;
         p.coast_occluded = false;
         Tracker tr(p, 0.1f);
-        for (int i = 0; i < 5; ++i) tr.update({person_at(2.f + 0.1f * i, 0.f)}, kNothingHidden);
-        for (int i = 0; i < 14; ++i) tr.update({}, kNothingHidden);
+        walk_then_vanish(tr, 5, 14);
         const auto rois = tr.predicted_rois();  // for the 15th scan
         REQUIRE(rois.size() == 1);
         INFO("cap " << cap);
@@ -277,8 +281,7 @@ TEST_CASE("a prediction extrapolates the velocity for at most max_extrapolate_s"
         p.max_extrapolate_s = cap;
         p.coast_occluded = false;
         Tracker tr(p, 0.1f);
-        for (int i = 0; i < 5; ++i) tr.update({person_at(2.f + 0.1f * i, 0.f)}, kNothingHidden);
-        for (int i = 0; i < 14; ++i) tr.update({}, kNothingHidden);
+        walk_then_vanish(tr, 5, 14);
         const auto rois = tr.predicted_rois();
         REQUIRE(rois.size() == 1);
         INFO("kalman cap " << cap << " at " << rois[0].centre.x());
@@ -408,8 +411,7 @@ TEST_CASE("a track missed for a scan takes the person back where it last saw the
         p.gate_grows_with_missed = false;
         p.match_last_seen = last_seen;
         Tracker tr(p, 0.1f);
-        for (int i = 0; i < 6; ++i) tr.update({person_at(2.f + 0.1f * i, 0.f)}, kNothingHidden);
-        for (int i = 0; i < 5; ++i) tr.update({}, kNothingHidden);
+        walk_then_vanish(tr, 6, 5);
         tr.update({person_at(2.55f, 0.f)}, kNothingHidden);
         INFO("match_last_seen " << last_seen);
         REQUIRE(tr.tracks().size() == 1);
