@@ -24,6 +24,10 @@ float match_distance(const Track& t, const Object& o, bool last_seen_too) {
     const float d = bev(t.predicted, o.centroid);
     return last_seen_too && since_match(t) > 0 ? std::min(d, bev(t.centre, o.centroid)) : d;
 }
+// What revival keeps of a confirmed track: deleted now, or `live` (hidden, not deleted).
+LostTrack remembered(const Track& t, int scan, bool live) {
+    return {t.id, t.centre.head<2>(), kept_height(t), scan, scan - since_match(t), live};
+}
 }  // namespace
 
 Tracker::Tracker(const TrackerParams& params, float frame_period_s) {
@@ -67,8 +71,7 @@ void Tracker::delete_eliminated() {
     forget_lost(lost_, scan_, period_, p_);
     for (const Track& t : tracks_)
         if (t.confirmed && p_.revive_s > 0 && eliminated(t) && walked(t))
-            lost_.push_back(
-                {t.id, t.centre.head<2>(), kept_height(t), scan_, scan_ - since_match(t)});
+            lost_.push_back(remembered(t, scan_, /*live=*/false));
     tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
                                  [&](const Track& t) { return eliminated(t); }),
                   tracks_.end());
@@ -83,12 +86,10 @@ void Tracker::revive_confirmed(const std::vector<uint32_t>& confirmed_now,
     // Lost tracks, then live ones unseen for revive_stale_s: a hidden track left standing where
     // the person vanished is as good as lost once someone of its height turns up near it.
     std::vector<LostTrack> candidates = lost_;
-    const size_t n_lost = candidates.size();
     const int stale = p_.revive_stale_s > 0 ? int(std::ceil(p_.revive_stale_s / period_)) : 0;
     for (const Track& t : tracks_)
         if (stale > 0 && t.confirmed && !is_new(t.id) && since_match(t) >= stale && walked(t))
-            candidates.push_back(
-                {t.id, t.centre.head<2>(), kept_height(t), scan_, scan_ - since_match(t), true});
+            candidates.push_back(remembered(t, scan_, /*live=*/true));
     if (candidates.empty()) return;
     std::vector<size_t> which;
     for (size_t i = 0; i < tracks_.size(); ++i)
@@ -98,10 +99,10 @@ void Tracker::revive_confirmed(const std::vector<uint32_t>& confirmed_now,
     std::vector<size_t> used_lost;
     for (const Revival& r : revivals(candidates, tracks_, which, scan_, period_, p_)) {
         renames.push_back({tracks_[r.track].id, candidates[r.lost].id});
-        if (r.lost < n_lost)
-            used_lost.push_back(r.lost);
-        else
+        if (candidates[r.lost].live)
             taken_over.push_back(candidates[r.lost].id);
+        else
+            used_lost.push_back(r.lost);  // the same index in lost_, which comes first
     }
     for (uint32_t id : taken_over) drop(id);
     for (const auto& [from, to] : renames) {
