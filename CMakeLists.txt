@@ -43,6 +43,12 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search filters segmentat
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
+# ccache (tools/install-deps brings it) makes the builds of a fresh clone, as in CI, cheap.
+find_program(PT_CCACHE ccache)
+if(PT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${PT_CCACHE}")
+endif()
+
 set(PT_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Folder holding ouster-samples/ and paper/")
 
 # One static library per layer; layers depend downward only (DESIGN.md).
@@ -132,6 +138,13 @@ if(PERSONTRACK_TESTS)
   find_package(Catch2 2 REQUIRED)
   include(CTest)
   include(Catch)
+  # The checkout's paths reach one small file only, so the rest compiles alike in every clone.
+  add_library(pt_test_paths STATIC tests/support/paths.cpp)
+  target_include_directories(pt_test_paths PUBLIC "${CMAKE_SOURCE_DIR}/tests")
+  target_link_libraries(pt_test_paths PUBLIC Catch2::Catch2)
+  target_compile_definitions(pt_test_paths PRIVATE
+    PT_SHARED_DIR="${PT_SHARED_DIR}" PT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    PT_BINARY_DIR="${CMAKE_BINARY_DIR}")
   # tests/<layer>/*.cpp -> test_<layer>, so each layer's suite builds on its own.
   file(GLOB test_dirs LIST_DIRECTORIES true "${CMAKE_SOURCE_DIR}/tests/*")
   foreach(dir ${test_dirs})
@@ -145,11 +158,8 @@ if(PERSONTRACK_TESTS)
     endif()
     add_executable(test_${layer} tests/main.cpp ${srcs})
     target_include_directories(test_${layer} PRIVATE "${CMAKE_SOURCE_DIR}/tests")
-    target_link_libraries(test_${layer} PRIVATE Catch2::Catch2 pt_daemon pt_sim pt_eval pt_output
-                          pt_perception pt_pcl_baseline pt_io pt_ouster)
-    target_compile_definitions(test_${layer} PRIVATE
-      PT_SHARED_DIR="${PT_SHARED_DIR}" PT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-      PT_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    target_link_libraries(test_${layer} PRIVATE Catch2::Catch2 pt_test_paths pt_daemon pt_sim
+                          pt_eval pt_output pt_perception pt_pcl_baseline pt_io pt_ouster)
     add_dependencies(test_${layer} persontrack)
     if(TARGET persontrackd)
       add_dependencies(test_${layer} persontrackd)

@@ -9,10 +9,11 @@
 
 namespace pt_test {
 
-inline std::filesystem::path shared_dir() { return PT_SHARED_DIR; }
+// Defined in paths.cpp, the one test file compiled with the checkout's paths.
+std::filesystem::path shared_dir();
+std::filesystem::path source_dir();
+std::filesystem::path binary_dir();
 inline std::filesystem::path samples_dir() { return shared_dir() / "ouster-samples"; }
-inline std::filesystem::path source_dir() { return PT_SOURCE_DIR; }
-inline std::filesystem::path binary_dir() { return PT_BINARY_DIR; }
 inline std::string persontrack_bin() { return (binary_dir() / "persontrack").string(); }
 inline std::string persontrackd_bin() { return (binary_dir() / "persontrackd").string(); }
 
