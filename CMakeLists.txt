@@ -51,7 +51,7 @@ endif()
 
 set(PT_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Folder holding ouster-samples/ and paper/")
 
-# One static library per layer; layers depend downward only (DESIGN.md).
+# One static library per layer; layers depend downward only (docs/design.md).
 function(persontrack_layer name dir)
   file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/${dir}/*.cpp")
   if(srcs)

@@ -1,4 +1,4 @@
-// persontrackd: the daemon beside the sensor (DESIGN.md "Commands"); everything is in pt_daemon.
+// persontrackd: the daemon beside the sensor (docs/design.md, docs/config.md); all in pt_daemon.
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>

@@ -25,7 +25,7 @@ std::string error_of(const std::string& yaml, const std::vector<Override>& overr
 }  // namespace
 
 TEST_CASE("empty config gives the documented defaults", "[config]") {
-    // Proves the struct defaults and the YAML path agree with DESIGN.md's config block.
+    // Proves the struct defaults and the YAML path agree with config/persontrack.yaml.
     const auto c = parse_config("", "t.yaml");
     CHECK(c.sensor.lidar_port == 7502);
     CHECK(c.sensor.imu_port == 7503);

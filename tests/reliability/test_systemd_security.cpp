@@ -1,4 +1,4 @@
-// The shipped units' `systemd-analyze security` exposure stays under 2.0 (README reports it).
+// The shipped units' `systemd-analyze security` exposure stays at most 1.0 (docs/reliability.md).
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <regex>
@@ -29,6 +29,6 @@ TEST_CASE("systemd units: systemd-analyze security exposure below 2.0", "[system
         const double score = std::stod(m[1].str());
         INFO(out);
         CHECK(score < 2.0);
-        CHECK(score <= 1.0);  // what README.md reports; a regression shows here first
+        CHECK(score <= 1.0);  // what docs/reliability.md reports; a regression shows here first
     }
 }

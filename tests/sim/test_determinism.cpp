@@ -62,7 +62,7 @@ TEST_CASE("frames are independent of the order they are made in", "[sim][determi
     CHECK(sim::truth_line(fa.truth) == sim::truth_line(fb.truth));
 }
 
-TEST_CASE("truth lines have the DESIGN.md fields and read back", "[sim][truth]") {
+TEST_CASE("truth lines have the documented fields and read back", "[sim][truth]") {
     sim::Simulator s(pt_test::scenario("non-person"), 1);
     sim::SimFrame f;
     s.frame(250, f);

@@ -1,4 +1,4 @@
-// persontrackd's configuration (DESIGN.md "Config"): plain structs with the defaults of
+// persontrackd's configuration (docs/config.md): plain structs with the defaults of
 // config/persontrack.yaml, loaded and validated with yaml-cpp marks.
 #pragma once
 

@@ -1,6 +1,6 @@
-// persontrackd's engine (DESIGN.md "Data flow in the daemon"): an input thread (UDP sockets or a
-// paced capture) batching packets into scans, a bounded newest-wins scan queue, one pipeline
-// worker writing TRACKS/STATUS/ERROR lines, and an output thread serving TCP clients.
+// persontrackd's engine (docs/design.md, "The daemon"): an input thread (UDP sockets or a paced
+// capture) batching packets into scans, a bounded newest-wins scan queue, one pipeline worker
+// writing TRACKS/STATUS/ERROR lines, and an output thread serving TCP clients.
 #pragma once
 
 #include <cstdint>

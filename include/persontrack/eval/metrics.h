@@ -12,7 +12,7 @@
 // - TP: track matched to a visible person. FN: visible person unmatched. FP: track matched to
 //   no person. A track matched to a hidden person is neither (it is not wrong to keep tracking
 //   an occluded person).
-// - accuracy = TP/GT (visible person-frames), as eq. 5.1, DESIGN.md and issue 5 define it.
+// - accuracy = TP/GT (visible person-frames), as eq. 5.1, docs/design.md and issue 5 define it.
 // - table_accuracy = TP/(TP+FP+FN): what the thesis's Table 5.1 actually computed: every row
 //   satisfies 1/A = 1/P + 1/R - 1 (e.g. 81.42 from P 92.21, R 87.44); reported for comparison.
 // - precision = TP/(TP+FP), recall = TP/(TP+FN), F1 = 2PR/(P+R).

@@ -1,4 +1,4 @@
-// The track stream's JSON lines (DESIGN.md "Track stream"): VERSION, TRACKS, STATUS, ERROR.
+// The track stream's JSON lines (docs/protocol.md): VERSION, TRACKS, STATUS, ERROR.
 #pragma once
 
 #include <cstdint>

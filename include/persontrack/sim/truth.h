@@ -1,4 +1,4 @@
-// Per-frame ground truth (DESIGN.md "Simulator truth") and its JSON line.
+// Per-frame ground truth (tools/scenarios/README.md "Truth") and its JSON line.
 #pragma once
 
 #include <cstdint>
@@ -7,7 +7,7 @@
 
 namespace persontrack::sim {
 
-constexpr int kVisibleMinPoints = 20;  // DESIGN.md: a truth person counts with >= 20 returns
+constexpr int kVisibleMinPoints = 20;  // docs/design.md: a truth person counts with >= 20 returns
 
 struct ObjectTruth {
     int id = 0;
