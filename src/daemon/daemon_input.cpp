@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "daemon_state.h"
+#include "persontrack/daemon/logging.h"
 #include "persontrack/daemon/metadata_source.h"
 #include "persontrack/exit_codes.h"
 #include "persontrack/io/pcap_reader.h"
@@ -110,7 +111,7 @@ void Daemon::State::on_lidar(const uint8_t* data, size_t size, uint64_t rx_ns) {
             const std::string msg =
                 "metadata mismatch: " + ouster::size_mismatch_message(c, batcher->format()) +
                 " (metadata: " + metadata_from + ")";
-            spdlog::error("{}", msg);
+            log_limited(spdlog::level::err, "metadata-mismatch", msg);
             post_error(msg);
         }
         seen_wrong_size = c.wrong_size;
@@ -119,9 +120,9 @@ void Daemon::State::on_lidar(const uint8_t* data, size_t size, uint64_t rx_ns) {
     const uint64_t restarts = c.init_id_changes + c.frame_id_resets;
     if (restarts != seen_init_changes) {
         seen_init_changes = restarts;
-        spdlog::warn(
-            "sensor restarted (init_id changed or frame ids reset): resetting the "
-            "background and tracks");
+        log_limited(spdlog::level::warn, "sensor-restart",
+                    "sensor restarted (init_id changed or frame ids reset): resetting the "
+                    "background and tracks");
         reset_requested = true;
         if (!config.sensor.host.empty() && !refetching.exchange(true)) {
             if (refetch_thread.joinable()) refetch_thread.join();
@@ -134,7 +135,8 @@ void Daemon::State::on_lidar(const uint8_t* data, size_t size, uint64_t rx_ns) {
                         apply_new_info(fresh);
                     });
                 } catch (const std::exception& e) {
-                    spdlog::error("metadata refetch after sensor restart: {}", e.what());
+                    log_limited(spdlog::level::err, "metadata-refetch",
+                                std::string("metadata refetch after sensor restart: ") + e.what());
                 }
                 refetching = false;
             });
@@ -148,14 +150,14 @@ void Daemon::State::on_lidar(const uint8_t* data, size_t size, uint64_t rx_ns) {
 void Daemon::State::check_lidar_mode(const ouster::BatcherCounters& c) {
     const ModeVerdict v = check_mode(mode_check, scratch, c, info);
     if (!v.error.empty()) {
-        spdlog::error("{}; metadata from {}", v.error, metadata_from);
+        log_limited(spdlog::level::err, "mode-mismatch",
+                    v.error + "; metadata from " + metadata_from);
         post_error(v.error);
     }
     if (v.recovered) {
-        spdlog::info(
-            "lidar mode: the stream fits the metadata ({}) again; resetting the "
-            "background and tracks",
-            info.lidar_mode);
+        log_limited(spdlog::level::info, "mode-recovered",
+                    "lidar mode: the stream fits the metadata (" + info.lidar_mode +
+                        ") again; resetting the background and tracks");
         reset_requested = true;
     }
 }
@@ -189,6 +191,7 @@ void Daemon::State::publish_counters_tick() {
     counters_timer->async_wait([this](const boost::system::error_code& ec) {
         if (ec || stopping) return;
         publish_input_counters();
+        flush_limited_logs();  // "repeated N times" lines of conditions that have stopped
         publish_counters_tick();
     });
 }
@@ -219,8 +222,9 @@ void Daemon::State::apply_new_info(const ouster::SensorInfo& fresh) {
     replace_batcher(fresh);
     mismatch_reported = false;
     mode_check.mismatched = false;  // judged afresh against the new metadata
-    spdlog::info("metadata reloaded from {}: {} {}", metadata_from, fresh.prod_line,
-                 fresh.lidar_mode);
+    log_limited(spdlog::level::info, "metadata-reloaded",
+                "metadata reloaded from " + metadata_from + ": " + fresh.prod_line + " " +
+                    fresh.lidar_mode);
     std::lock_guard<std::mutex> lock(version_mutex);
     version = daemon_version_line(fresh, config.pipeline.preset);
 }
@@ -268,7 +272,8 @@ void Daemon::State::replay_loop() {
         if (options.replay_loop && !stopping) replace_batcher(info);
     } while (options.replay_loop && !stopping);
     replay_done = true;
-    spdlog::info("replay of {} finished", options.replay_path);
+    log_limited(spdlog::level::info, "replay-finished",
+                "replay of " + options.replay_path + " finished");
 }
 
 }  // namespace persontrack::daemon
