@@ -122,6 +122,7 @@ struct Daemon::State {
     void check_lidar_mode(const ouster::BatcherCounters& counters);
     void publish_counters_tick();
     // daemon_worker.cpp
+    class Worker;  // the worker thread's own state and the steps of its loop
     void worker_loop();
     void post_error(const std::string& message);
     InputCounters input_counters();

@@ -1,20 +1,17 @@
-// The pipeline worker: newest scan -> ScanPoints -> Pipeline -> TRACKS line to every output;
-// STATUS about once a period, ERROR lines, WATCHDOG=1 and SIGHUP reloads, all on this thread.
+// The pipeline worker: newest scan -> ScanTracker -> TRACKS line to every output; STATUS about
+// once a period, ERROR lines, WATCHDOG=1 and SIGHUP reloads, all on this thread.
 #include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <memory>
 
+#include "daemon_sinks.h"
 #include "daemon_state.h"
 #include "daemon_status.h"
 #include "persontrack/daemon/logging.h"
 #include "persontrack/daemon/systemd_notify.h"
-#include "persontrack/ouster/xyz_lut.h"
-#include "persontrack/output/file_sink.h"
 #include "persontrack/output/track_json.h"
-#include "persontrack/output/udp_publisher.h"
-#include "persontrack/perception/pipeline.h"
-#include "persontrack/perception/scan_points.h"
+#include "scan_tracker.h"
 
 namespace persontrack::daemon {
 namespace {
@@ -29,41 +26,215 @@ double ms_between(Steady::time_point a, Steady::time_point b) {
     return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-perception::PipelineParams effective_params(const DaemonConfig& c, const ouster::SensorInfo& info) {
-    perception::PipelineParams p = c.pipeline;
-    if (!c.frame_period_set && info.frames_per_second > 0)
-        p.frame_period_s = 1.0f / static_cast<float>(info.frames_per_second);
-    return p;
+Steady::duration status_period_of(const OutputConfig& o) {
+    return std::chrono::duration_cast<Steady::duration>(
+        std::chrono::duration<double>(o.status_interval_s));
 }
 
-// The line outputs other than TCP; rebuilt on reload when their settings change.
-struct Sinks {
-    std::unique_ptr<output::UdpPublisher> udp;
-    std::unique_ptr<output::FileSink> file;
-    UdpConfig udp_config;
-    FileConfig file_config;
-
-    void configure(const OutputConfig& o) {
-        if (!udp || o.udp.destinations != udp_config.destinations ||
-            o.udp.max_datagram_bytes != udp_config.max_datagram_bytes ||
-            o.udp.multicast_ttl != udp_config.multicast_ttl) {
-            udp = std::make_unique<output::UdpPublisher>(output::UdpPublisherOptions{
-                o.udp.destinations, static_cast<size_t>(o.udp.max_datagram_bytes),
-                o.udp.multicast_ttl});
-            udp_config = o.udp;
-        }
-        if (o.file.path != file_config.path || o.file.max_bytes != file_config.max_bytes ||
-            o.file.keep != file_config.keep) {
-            file.reset();
-            if (!o.file.path.empty())
-                file = std::make_unique<output::FileSink>(
-                    output::FileSinkOptions{o.file.path, o.file.max_bytes, o.file.keep});
-            file_config = o.file;
-        }
-    }
-};
+perception::PipelineParams effective_params(const DaemonConfig& c, const ouster::SensorInfo& info) {
+    return params_for_sensor(c.pipeline, !c.frame_period_set, info);
+}
 
 }  // namespace
+
+// The worker's own state and the steps of one turn of its loop (run()).
+class Daemon::State::Worker {
+public:
+    explicit Worker(State& s)
+        : s_(s),
+          geometry_(current_info(s, generation_)),
+          tracker_(geometry_, effective_params(s.config, geometry_)),
+          status_period_(status_period_of(s.config.output)),
+          next_status_(Steady::now() + status_period_),
+          source_(s.options.replay_path.empty() ? "live" : "replay") {
+        try {
+            sinks_.configure(s.config.output);
+        } catch (const std::exception& e) {
+            spdlog::error("output: {}", e.what());  // start() checked these; keep running without
+        }
+    }
+
+    void run() {
+        while (!s_.stopping) {
+            ScanItem item;
+            const bool got = s_.queue.pop(item, std::chrono::milliseconds(50));
+            const auto now = Steady::now();
+            pet_watchdog(now);
+            if (s_.reload_requested.exchange(false)) reload(now);
+            if (s_.reset_requested.exchange(false)) tracker_.reset();
+            send_pending_errors();
+            if (got) process_scan(item);
+            check_silence(now);
+            if (now >= next_status_) send_status(now);
+            if (!got) stop_after_replay();
+        }
+        if (sinks_.file) sinks_.file->flush();
+    }
+
+private:
+    static ouster::SensorInfo current_info(State& s, uint64_t& generation) {
+        std::lock_guard<std::mutex> lock(s.info_mutex);
+        generation = s.info_generation;
+        return s.info;
+    }
+
+    void emit(const std::string& line) {
+        if (s_.tcp) s_.tcp->publish(line);
+        if (sinks_.udp) sinks_.udp->send_line(line);
+        if (sinks_.file) sinks_.file->write(line);
+    }
+    void emit_error(const std::string& message) { emit(output::error_line(message, host_ns())); }
+
+    // A stuck pipeline stops these pings: systemd restarts us.
+    void pet_watchdog(Steady::time_point now) {
+        if (!watchdog_us_ || now < next_watchdog_) return;
+        notify_watchdog();
+        next_watchdog_ = now + std::chrono::microseconds(watchdog_us_);
+    }
+
+    // SIGHUP: pipeline and output settings from the file again; sensor.* needs a restart.
+    void reload(Steady::time_point now) {
+        notify_reloading();
+        try {
+            DaemonConfig fresh = load_config(s_.options.config_path, s_.options.overrides);
+            tracker_.set_params(effective_params(fresh, geometry_));
+            if (s_.tcp)
+                s_.tcp->set_limits(fresh.output.tcp.queue_lines,
+                                   fresh.output.tcp.disconnect_dropped,
+                                   fresh.output.tcp.max_clients);
+            sinks_.configure(fresh.output);
+            set_log_level(fresh.log.level);
+            DaemonConfig& c = s_.config;
+            c.pipeline = fresh.pipeline;
+            c.frame_period_set = fresh.frame_period_set;
+            c.output = fresh.output;
+            c.log = fresh.log;
+            status_period_ = status_period_of(c.output);
+            {  // new clients learn the preset now running
+                std::lock_guard<std::mutex> lock(s_.version_mutex);
+                s_.version = daemon_version_line(geometry_, c.pipeline.preset);
+            }
+            next_status_ = std::min(next_status_, now + status_period_);
+            spdlog::info("reloaded {} (pipeline and output settings; sensor.* needs a restart)",
+                         fresh.source);
+        } catch (const std::exception& e) {
+            spdlog::error("reload failed, keeping the running settings: {}", e.what());
+        }
+        notify_ready();
+    }
+
+    // Errors the input thread found (metadata or lidar mode mismatch) go out from here.
+    void send_pending_errors() {
+        std::vector<std::string> errors;
+        {
+            std::lock_guard<std::mutex> lock(s_.errors_mutex);
+            errors.swap(s_.pending_errors);
+        }
+        for (const auto& e : errors) emit_error(e);
+    }
+
+    // New metadata after a sensor restart: the scans of this generation use its geometry.
+    void follow_geometry(uint64_t generation) {
+        if (generation == generation_) return;
+        geometry_ = current_info(s_, generation_);
+        tracker_.set_geometry(geometry_, effective_params(s_.config, geometry_));
+    }
+
+    void process_scan(const ScanItem& item) {
+        follow_geometry(item.generation);
+        if (!tracker_.fits(item.scan)) return;
+        const TrackedScan t = tracker_.track(item.scan, [&](double) {
+            const double latency = ms_between(item.complete, Steady::now());
+            return FrameStamp{host_ns(), latency};
+        });
+        if (s_.tcp) s_.tcp->publish(t.line);
+        if (sinks_.file) sinks_.file->write(t.line);
+        if (sinks_.udp) sinks_.udp->send_frame(t.result, t.stamp.time_ns, t.stamp.latency_ms);
+        if (sinks_.file) sinks_.file->flush();
+        ++s_.frames_processed;
+        pipeline_ms_.add(t.processing_s * 1e3);
+        latency_.add(ms_between(item.complete, Steady::now()));
+        last_tracks_ = static_cast<int>(t.result.tracks.size());
+        last_background_ = t.result.background_ready;
+    }
+
+    // No lidar packet for sensor.no_data_timeout_s: one ERROR line, and one log line when back.
+    void check_silence(Steady::time_point now) {
+        const int64_t since_ns =
+            std::chrono::duration_cast<std::chrono::nanoseconds>(now.time_since_epoch()).count() -
+            s_.last_packet_ns.load();
+        const bool silent =
+            since_ns > static_cast<int64_t>(s_.config.sensor.no_data_timeout_s * 1e9);
+        if (silent && !no_data_reported_ && !s_.replay_done) {
+            const std::string msg = "no data from the sensor for " +
+                                    std::to_string(static_cast<int>(since_ns / 1000000000)) + " s";
+            spdlog::warn("{}", msg);
+            emit_error(msg);
+            no_data_reported_ = true;
+        } else if (!silent && no_data_reported_) {
+            spdlog::info("sensor data is back");
+            no_data_reported_ = false;
+        }
+    }
+
+    StatusInputs status_inputs(Steady::time_point now) {
+        StatusInputs st;
+        st.host_time_ns = host_ns();
+        st.uptime_s = std::chrono::duration<double>(now - s_.started).count();
+        st.input = s_.input_counters();
+        st.frames_processed = s_.frames_processed;
+        st.scans_dropped = s_.queue.dropped();
+        st.latency_ms_mean = latency_.mean();
+        st.latency_ms_max = latency_.max();
+        st.pipeline_ms_median = pipeline_ms_.median();
+        st.pipeline_ms_max = pipeline_ms_.max();
+        st.tracks = last_tracks_;
+        st.background_ready = last_background_;
+        st.columns_per_packet = geometry_.columns_per_packet;
+        st.timestamp_mode = geometry_.timestamp_mode;
+        st.source = source_;
+        if (s_.tcp) {
+            st.clients = s_.tcp->counters().clients;
+            st.clients_dropped_lines = s_.tcp->counters().dropped_lines;
+        }
+        return st;
+    }
+
+    void send_status(Steady::time_point now) {
+        next_status_ = now + status_period_;
+        const StatusInputs st = status_inputs(now);
+        emit(daemon_status_line(st));
+        notify_status("frames " + std::to_string(st.frames_processed) + ", tracks " +
+                      std::to_string(st.tracks) + ", clients " + std::to_string(st.clients) +
+                      ", pipeline median " + std::to_string(st.pipeline_ms_median).substr(0, 5) +
+                      " ms");
+        latency_.clear();
+        pipeline_ms_.clear();
+    }
+
+    // --exit-after-replay: stop once the capture has ended and every scan is through.
+    void stop_after_replay() {
+        if (!s_.replay_done || !s_.options.exit_after_replay || s_.queue.size() != 0) return;
+        std::lock_guard<std::mutex> lock(s_.stop_mutex);
+        s_.stop_requested = true;
+        s_.stop_cv.notify_all();
+    }
+
+    State& s_;
+    uint64_t generation_ = 0;
+    ouster::SensorInfo geometry_;
+    ScanTracker tracker_;
+    Sinks sinks_;
+    const uint64_t watchdog_us_ = watchdog_interval_us();
+    Steady::time_point next_watchdog_ = Steady::now();
+    Steady::duration status_period_;
+    Steady::time_point next_status_;
+    Window latency_, pipeline_ms_;
+    int last_tracks_ = 0;
+    bool last_background_ = false;
+    bool no_data_reported_ = false;
+    const std::string source_;
+};
 
 void Daemon::State::post_error(const std::string& message) {
     std::lock_guard<std::mutex> lock(errors_mutex);
@@ -75,171 +246,6 @@ InputCounters Daemon::State::input_counters() {
     return input;
 }
 
-void Daemon::State::worker_loop() {
-    ouster::SensorInfo geometry;
-    uint64_t generation = 0;
-    {
-        std::lock_guard<std::mutex> lock(info_mutex);
-        geometry = info;
-        generation = info_generation;
-    }
-    perception::Pipeline pipeline(effective_params(config, geometry));
-    ouster::XYZLut lut = ouster::make_xyz_lut(geometry);
-    perception::ScanPoints points;
-    Sinks sinks;
-    try {
-        sinks.configure(config.output);
-    } catch (const std::exception& e) {
-        spdlog::error("output: {}", e.what());  // start() checked these; keep running without
-    }
-
-    const auto watchdog_us = watchdog_interval_us();
-    auto next_watchdog = Steady::now();
-    auto period_of = [](const OutputConfig& o) {
-        return std::chrono::duration_cast<Steady::duration>(
-            std::chrono::duration<double>(o.status_interval_s));
-    };
-    auto status_period = period_of(config.output);
-    auto next_status = Steady::now() + status_period;
-    Window latency, pipeline_ms;
-    int last_tracks = 0;
-    bool last_background = false;
-    bool no_data_reported = false;
-    const std::string source = options.replay_path.empty() ? "live" : "replay";
-
-    auto emit = [&](const std::string& line) {
-        if (tcp) tcp->publish(line);
-        if (sinks.udp) sinks.udp->send_line(line);
-        if (sinks.file) sinks.file->write(line);
-    };
-    auto emit_error = [&](const std::string& message) {
-        emit(output::error_line(message, host_ns()));
-    };
-
-    while (!stopping) {
-        ScanItem item;
-        const bool got = queue.pop(item, std::chrono::milliseconds(50));
-        const auto now = Steady::now();
-        if (watchdog_us &&
-            now >= next_watchdog) {  // a stuck pipeline stops these: systemd restarts us
-            notify_watchdog();
-            next_watchdog = now + std::chrono::microseconds(watchdog_us);
-        }
-        if (reload_requested.exchange(false)) {
-            notify_reloading();
-            try {
-                DaemonConfig fresh = load_config(options.config_path, options.overrides);
-                pipeline.set_params(effective_params(fresh, geometry));
-                if (tcp)
-                    tcp->set_limits(fresh.output.tcp.queue_lines,
-                                    fresh.output.tcp.disconnect_dropped,
-                                    fresh.output.tcp.max_clients);
-                sinks.configure(fresh.output);
-                set_log_level(fresh.log.level);
-                config.pipeline = fresh.pipeline;
-                config.frame_period_set = fresh.frame_period_set;
-                config.output = fresh.output;
-                config.log = fresh.log;
-                status_period = period_of(config.output);
-                {  // new clients learn the preset now running
-                    std::lock_guard<std::mutex> lock(version_mutex);
-                    version = daemon_version_line(geometry, config.pipeline.preset);
-                }
-                next_status = std::min(next_status, now + status_period);
-                spdlog::info("reloaded {} (pipeline and output settings; sensor.* needs a restart)",
-                             fresh.source);
-            } catch (const std::exception& e) {
-                spdlog::error("reload failed, keeping the running settings: {}", e.what());
-            }
-            notify_ready();
-        }
-        if (reset_requested.exchange(false)) pipeline.reset();
-        {
-            std::vector<std::string> errors;
-            {
-                std::lock_guard<std::mutex> lock(errors_mutex);
-                errors.swap(pending_errors);
-            }
-            for (const auto& e : errors) emit_error(e);
-        }
-        if (got) {
-            if (item.generation != generation) {  // new metadata after a sensor restart
-                std::lock_guard<std::mutex> lock(info_mutex);
-                geometry = info;
-                generation = info_generation;
-                lut = ouster::make_xyz_lut(geometry);
-                pipeline.reset();
-                pipeline.set_params(effective_params(config, geometry));
-            }
-            if (item.scan.w == lut.w && item.scan.h == lut.h) {
-                const auto t0 = Steady::now();
-                perception::make_scan_points(item.scan, lut, geometry.pixel_shift_by_row, points);
-                const perception::FrameResult result = pipeline.process(points);
-                const auto t1 = Steady::now();
-                const double lat = ms_between(item.complete, t1);
-                const uint64_t t_host = host_ns();
-                const std::string line = output::tracks_line(result, t_host, lat);
-                if (tcp) tcp->publish(line);
-                if (sinks.file) sinks.file->write(line);
-                if (sinks.udp) sinks.udp->send_frame(result, t_host, lat);
-                if (sinks.file) sinks.file->flush();
-                ++frames_processed;
-                pipeline_ms.add(ms_between(t0, t1));
-                latency.add(ms_between(item.complete, Steady::now()));
-                last_tracks = static_cast<int>(result.tracks.size());
-                last_background = result.background_ready;
-            }
-        }
-        const int64_t since_ns =
-            std::chrono::duration_cast<std::chrono::nanoseconds>(now.time_since_epoch()).count() -
-            last_packet_ns.load();
-        const bool silent = since_ns > static_cast<int64_t>(config.sensor.no_data_timeout_s * 1e9);
-        if (silent && !no_data_reported && !replay_done) {
-            const std::string msg = "no data from the sensor for " +
-                                    std::to_string(static_cast<int>(since_ns / 1000000000)) + " s";
-            spdlog::warn("{}", msg);
-            emit_error(msg);
-            no_data_reported = true;
-        } else if (!silent && no_data_reported) {
-            spdlog::info("sensor data is back");
-            no_data_reported = false;
-        }
-        if (now >= next_status) {
-            next_status = now + status_period;
-            StatusInputs s;
-            s.host_time_ns = host_ns();
-            s.uptime_s = std::chrono::duration<double>(now - started).count();
-            s.input = input_counters();
-            s.frames_processed = frames_processed;
-            s.scans_dropped = queue.dropped();
-            s.latency_ms_mean = latency.mean();
-            s.latency_ms_max = latency.max();
-            s.pipeline_ms_median = pipeline_ms.median();
-            s.pipeline_ms_max = pipeline_ms.max();
-            s.tracks = last_tracks;
-            s.background_ready = last_background;
-            s.columns_per_packet = geometry.columns_per_packet;
-            s.timestamp_mode = geometry.timestamp_mode;
-            s.source = source;
-            if (tcp) {
-                s.clients = tcp->counters().clients;
-                s.clients_dropped_lines = tcp->counters().dropped_lines;
-            }
-            emit(daemon_status_line(s));
-            notify_status("frames " + std::to_string(s.frames_processed) + ", tracks " +
-                          std::to_string(s.tracks) + ", clients " + std::to_string(s.clients) +
-                          ", pipeline median " + std::to_string(s.pipeline_ms_median).substr(0, 5) +
-                          " ms");
-            latency.clear();
-            pipeline_ms.clear();
-        }
-        if (replay_done && options.exit_after_replay && queue.size() == 0 && !got) {
-            std::lock_guard<std::mutex> lock(stop_mutex);
-            stop_requested = true;
-            stop_cv.notify_all();
-        }
-    }
-    if (sinks.file) sinks.file->flush();
-}
+void Daemon::State::worker_loop() { Worker(*this).run(); }
 
 }  // namespace persontrack::daemon

@@ -10,10 +10,7 @@
 
 #include "persontrack/exit_codes.h"
 #include "persontrack/ouster/metadata.h"
-#include "persontrack/ouster/xyz_lut.h"
-#include "persontrack/output/track_json.h"
-#include "persontrack/perception/pipeline.h"
-#include "persontrack/perception/scan_points.h"
+#include "scan_tracker.h"
 
 namespace persontrack::daemon {
 namespace {
@@ -73,6 +70,110 @@ double median(std::vector<double> v) {
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// The capture and its description, checked before anything runs.
+struct ReplayInput {
+    ouster::SensorInfo info;
+    std::optional<io::PcapReader> reader;
+
+    explicit ReplayInput(const ReplayOptions& o) {
+        if (!fs::exists(o.pcap_path))
+            throw ReplayError(o.pcap_path + ": no such file", kExitNoInput);
+        const std::string meta = o.meta_path.empty() ? metadata_beside(o.pcap_path) : o.meta_path;
+        info = load_info(meta);
+        if (info.columns_per_frame <= 0 || info.pixels_per_column <= 0)
+            throw ReplayError(meta + ": no usable lidar mode / pixels_per_column", kExitDataErr);
+        try {
+            reader.emplace(o.pcap_path);
+        } catch (const io::PcapError& e) {
+            throw ReplayError(e.what(), kExitDataErr);
+        }
+    }
+};
+
+// One replay's state: scans from the batcher go to the tracker at once (full speed) or wait
+// for the single worker the pacing clock models (paced).
+class Replayer {
+public:
+    Replayer(const ReplayOptions& o, const ouster::SensorInfo& info, const ReplaySink& sink,
+             const ReplayProgress& progress)
+        : o_(o),
+          sink_(sink),
+          progress_(progress),
+          tracker_(info, params_for_sensor(o.params, o.frame_period_from_sensor, info)),
+          paced_(o.rate > 0),
+          clock_(o.virtual_clock) {}
+
+    // A scan is complete: process it now (full speed) or let it wait for the worker (paced).
+    void on_scan(ouster::LidarScan& scan, uint64_t capture_ns) {
+        ++st_.scans;
+        if (first_capture_ns_ == 0) first_capture_ns_ = capture_ns;
+        const uint64_t since = capture_ns > first_capture_ns_ ? capture_ns - first_capture_ns_ : 0;
+        st_.capture_s = since * 1e-9;
+        PendingScan next{std::move(scan), capture_ns, paced_ ? st_.capture_s / o_.rate : 0.0};
+        if (!paced_) {
+            process(next);
+            return;
+        }
+        if (pending_) {
+            if (busy_until_ <= next.arrival) {
+                process(*pending_);  // the worker was free before this scan arrived
+            } else {
+                ++st_.skipped;  // still busy: the newest scan wins
+            }
+        }
+        pending_ = std::move(next);
+        // A scan that arrived while the worker was busy may still be taken at busy_until.
+    }
+
+    // The capture has ended: the scan still waiting is taken; the totals are summed up.
+    ReplayStats finish() {
+        if (pending_) process(*pending_);
+        pending_.reset();
+        st_.processing_ms_median = median(durations_);
+        for (double v : durations_) {
+            st_.processing_ms_total += v;
+            st_.processing_ms_max = std::max(st_.processing_ms_max, v);
+        }
+        st_.wall_s = seconds_since(wall0_);
+        return st_;
+    }
+
+    ReplayStats& stats() { return st_; }
+
+private:
+    void process(PendingScan& p) {
+        if (paced_) clock_.wait_until(std::max(busy_until_, p.arrival));
+        const TrackedScan t = tracker_.track(p.scan, [&](double dur) {
+            clock_.spent(dur);
+            busy_until_ = clock_.now();
+            // Live latency is scan complete -> result; at full speed that is the processing time.
+            const double latency_ms =
+                o_.zero_latency ? 0.0 : (paced_ ? (busy_until_ - p.arrival) : dur) * 1e3;
+            return FrameStamp{p.capture_ns, latency_ms};  // TRACKS time: the capture's
+        });
+        durations_.push_back(t.processing_s * 1e3);
+        ++st_.processed;
+        sink_(t.result, t.line);
+        if (progress_) {
+            st_.wall_s = seconds_since(wall0_);
+            progress_(st_);
+        }
+    }
+
+    const ReplayOptions& o_;
+    const ReplaySink& sink_;
+    const ReplayProgress& progress_;
+    ScanTracker tracker_;
+    const bool paced_;
+    PaceClock clock_;
+    const Steady::time_point wall0_ = Steady::now();
+    ReplayStats st_;
+    std::vector<double> durations_;
+    double busy_until_ = 0;
+    uint64_t first_capture_ns_ = 0;
+    std::optional<PendingScan> pending_;
+};
+
 }  // namespace
 
 std::string metadata_beside(const std::string& pcap_path) {
@@ -81,79 +182,13 @@ std::string metadata_beside(const std::string& pcap_path) {
 
 ReplayStats run_offline_replay(const ReplayOptions& o, const ReplaySink& sink,
                                const ReplayProgress& progress) {
-    if (!fs::exists(o.pcap_path)) throw ReplayError(o.pcap_path + ": no such file", kExitNoInput);
-    const std::string meta = o.meta_path.empty() ? metadata_beside(o.pcap_path) : o.meta_path;
-    const ouster::SensorInfo info = load_info(meta);
-    if (info.columns_per_frame <= 0 || info.pixels_per_column <= 0)
-        throw ReplayError(meta + ": no usable lidar mode / pixels_per_column", kExitDataErr);
-
-    std::optional<io::PcapReader> reader;
-    try {
-        reader.emplace(o.pcap_path);
-    } catch (const io::PcapError& e) {
-        throw ReplayError(e.what(), kExitDataErr);
-    }
-
-    perception::PipelineParams params = o.params;
-    if (o.frame_period_from_sensor && info.frames_per_second > 0)
-        params.frame_period_s = 1.0f / float(info.frames_per_second);
-    perception::Pipeline pipeline(params);
+    ReplayInput in(o);
+    const ouster::SensorInfo& info = in.info;
     ouster::ScanBatcher batcher(info);
-    const ouster::XYZLut lut = ouster::make_xyz_lut(info);
+    Replayer replayer(o, info, sink, progress);
+    ReplayStats& st = replayer.stats();
     const int lidar_port = o.lidar_port > 0 ? o.lidar_port : info.udp_port_lidar;
     const size_t lidar_size = batcher.format().lidar_packet_size;
-
-    const bool paced = o.rate > 0;
-    PaceClock clock(o.virtual_clock);
-    const auto wall0 = Steady::now();
-    ReplayStats st;
-    std::vector<double> durations;
-    perception::ScanPoints points;
-    double busy_until = 0;
-    uint64_t first_capture_ns = 0;
-    std::optional<PendingScan> pending;
-
-    auto process = [&](PendingScan& p) {
-        if (paced) clock.wait_until(std::max(busy_until, p.arrival));
-        const auto t0 = Steady::now();
-        perception::make_scan_points(p.scan, lut, info.pixel_shift_by_row, points);
-        const perception::FrameResult result = pipeline.process(points);
-        const double dur = seconds_since(t0);
-        clock.spent(dur);
-        busy_until = clock.now();
-        durations.push_back(dur * 1e3);
-        ++st.processed;
-        // Live latency is scan complete -> result; at full speed that is the processing time.
-        const double latency_ms =
-            o.zero_latency ? 0.0 : (paced ? (busy_until - p.arrival) : dur) * 1e3;
-        sink(result, output::tracks_line(result, p.capture_ns, latency_ms));
-        if (progress) {
-            st.wall_s = seconds_since(wall0);
-            progress(st);
-        }
-    };
-
-    // A scan is complete: process it now (full speed) or let it wait for the worker (paced).
-    auto on_scan = [&](ouster::LidarScan& scan, uint64_t capture_ns) {
-        ++st.scans;
-        if (first_capture_ns == 0) first_capture_ns = capture_ns;
-        const uint64_t since = capture_ns > first_capture_ns ? capture_ns - first_capture_ns : 0;
-        st.capture_s = since * 1e-9;
-        PendingScan next{std::move(scan), capture_ns, paced ? st.capture_s / o.rate : 0.0};
-        if (!paced) {
-            process(next);
-            return;
-        }
-        if (pending) {
-            if (busy_until <= next.arrival) {
-                process(*pending);  // the worker was free before this scan arrived
-            } else {
-                ++st.skipped;  // still busy: the newest scan wins
-            }
-        }
-        pending = std::move(next);
-        // A scan that arrived while the worker was busy may still be taken at busy_until.
-    };
 
     io::UdpDatagram d;
     ouster::LidarScan scan;
@@ -161,7 +196,7 @@ ReplayStats run_offline_replay(const ReplayOptions& o, const ReplaySink& sink,
     const auto limit_reached = [&] {
         return o.max_frames >= 0 && int64_t(st.scans) >= o.max_frames;
     };
-    while (!limit_reached() && reader->next(d)) {
+    while (!limit_reached() && in.reader->next(d)) {
         ++st.datagrams;
         last_ts = std::max(last_ts, d.timestamp_ns);  // capture time never runs backwards here
         const bool lidar =
@@ -172,20 +207,12 @@ ReplayStats run_offline_replay(const ReplayOptions& o, const ReplaySink& sink,
             continue;
         }
         ++st.lidar_packets;
-        if (batcher.add(d.payload.data(), d.payload.size(), scan)) on_scan(scan, last_ts);
+        if (batcher.add(d.payload.data(), d.payload.size(), scan)) replayer.on_scan(scan, last_ts);
     }
-    while (!limit_reached() && batcher.flush(scan)) on_scan(scan, last_ts);  // all in flight
-    if (pending) process(*pending);
-
-    st.pcap = reader->counters();
+    while (!limit_reached() && batcher.flush(scan)) replayer.on_scan(scan, last_ts);  // in flight
+    st.pcap = in.reader->counters();
     st.batcher = batcher.counters();
-    st.processing_ms_median = median(durations);
-    for (double v : durations) {
-        st.processing_ms_total += v;
-        st.processing_ms_max = std::max(st.processing_ms_max, v);
-    }
-    st.wall_s = seconds_since(wall0);
-    return st;
+    return replayer.finish();
 }
 
 }  // namespace persontrack::daemon

@@ -1,0 +1,43 @@
+// One scan through the method for the worker and the offline replay alike (scan_tracker.h).
+#include "scan_tracker.h"
+
+#include <chrono>
+
+#include "persontrack/output/track_json.h"
+
+namespace persontrack::daemon {
+
+perception::PipelineParams params_for_sensor(perception::PipelineParams params,
+                                             bool frame_period_from_sensor,
+                                             const ouster::SensorInfo& info) {
+    if (frame_period_from_sensor && info.frames_per_second > 0)
+        params.frame_period_s = 1.0f / static_cast<float>(info.frames_per_second);
+    return params;
+}
+
+ScanTracker::ScanTracker(const ouster::SensorInfo& info, const perception::PipelineParams& params)
+    : pipeline_(params),
+      lut_(ouster::make_xyz_lut(info)),
+      pixel_shift_by_row_(info.pixel_shift_by_row) {}
+
+TrackedScan ScanTracker::track(const ouster::LidarScan& scan, const StampFn& stamp) {
+    using Steady = std::chrono::steady_clock;
+    const auto t0 = Steady::now();
+    perception::make_scan_points(scan, lut_, pixel_shift_by_row_, points_);
+    TrackedScan out;
+    out.result = pipeline_.process(points_);
+    out.processing_s = std::chrono::duration<double>(Steady::now() - t0).count();
+    out.stamp = stamp(out.processing_s);
+    out.line = output::tracks_line(out.result, out.stamp.time_ns, out.stamp.latency_ms);
+    return out;
+}
+
+void ScanTracker::set_geometry(const ouster::SensorInfo& info,
+                               const perception::PipelineParams& params) {
+    lut_ = ouster::make_xyz_lut(info);
+    pixel_shift_by_row_ = info.pixel_shift_by_row;
+    pipeline_.reset();
+    pipeline_.set_params(params);
+}
+
+}  // namespace persontrack::daemon
