@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "persontrack/perception/person_column.h"
+
 namespace persontrack::perception {
 
 void BackgroundModel::clear() {
@@ -211,6 +213,162 @@ int BackgroundModel::retire_see_through(const ScanPoints& scan, const ScanGeomet
         rebuild_around(geom, newly_retired, bp.radius_factor * vp.radius);
     }
     return retired;
+}
+
+AdaptiveBackground::AdaptiveBackground(const BackgroundParams& bp, const VoxelParams& vp,
+                                       float track_radius_m, float frame_period_s)
+    : bp_(bp), vp_(vp), track_radius_m_(track_radius_m), frame_period_s_(frame_period_s) {}
+
+void AdaptiveBackground::set_params(const BackgroundParams& bp, const VoxelParams& vp,
+                                    float track_radius_m, float frame_period_s) {
+    // The model's voxels no longer fit the method: build it again.
+    const bool rebuild = bp.radius_factor != bp_.radius_factor || vp.radius != vp_.radius;
+    bp_ = bp;
+    vp_ = vp;
+    track_radius_m_ = track_radius_m;
+    frame_period_s_ = frame_period_s;
+    if (rebuild && phase_ != Phase::Create) {
+        phase_ = Phase::Create;
+        model_.clear();
+    }
+}
+
+void AdaptiveBackground::forget() {
+    phase_ = Phase::Create;
+    model_.clear();
+    track_origins_.clear();
+    prev_range_.clear();
+    static_scans_.clear();
+}
+
+void AdaptiveBackground::create(const ScanPoints& scan, const ScanGeometry& geom,
+                                const VoxelSet& voxels, const std::vector<Object>& objects) {
+    model_.clear();
+    person_memory_.clear();
+    add_non_person_voxels(scan, geom, voxels, objects, nullptr);
+    calibration_left_ = bp_.calibration_scans;
+    phase_ = calibration_left_ > 0 ? Phase::Calibrate : Phase::Ready;
+}
+
+void AdaptiveBackground::calibrate(const ScanPoints& scan, const ScanGeometry& geom,
+                                   const VoxelSet& voxels, const std::vector<Object>& objects,
+                                   const std::vector<Track>& tracks) {
+    if (phase_ != Phase::Calibrate) return;
+    add_non_person_voxels(scan, geom, voxels, objects, &tracks);
+    if (--calibration_left_ <= 0) phase_ = Phase::Ready;
+}
+
+void AdaptiveBackground::add_non_person_voxels(const ScanPoints& scan, const ScanGeometry& geom,
+                                               const VoxelSet& voxels,
+                                               const std::vector<Object>& objects,
+                                               const std::vector<Track>* near_tracks) {
+    const float near = track_radius_m_;
+    auto remembered_person = [&](const Eigen::Vector3f& c) {
+        // A person misclassified in one calibration scan is still a person.
+        return std::any_of(person_memory_.begin(), person_memory_.end(),
+                           [&](const Eigen::Vector3f& m) { return ground_distance(m, c) <= near; });
+    };
+    std::vector<int> out_objects;
+    for (size_t i = 0; i < objects.size(); ++i) {
+        const Object& o = objects[i];
+        const bool out_of_model =
+            o.person || (near_tracks && (near_track(*near_tracks, o.centroid, near) ||
+                                         remembered_person(o.centroid)));
+        if (out_of_model) out_objects.push_back(int(i));
+    }
+    std::vector<char> keep_out;
+    keep_out_person_columns(voxels, objects, out_objects, column_rho(), keep_out);
+    for (const auto& o : objects)
+        if (o.person) person_memory_.push_back(o.centroid);
+    std::vector<int> which;
+    for (size_t i = 0; i < voxels.voxels.size(); ++i)
+        if (!keep_out[i]) which.push_back(int(i));
+    model_.add(scan, geom, voxels, which, bp_, vp_);
+}
+
+void AdaptiveBackground::retire_see_through(const ScanPoints& scan, const ScanGeometry& geom) {
+    if (phase_ == Phase::Ready && bp_.retire_see_through)
+        model_.retire_see_through(scan, geom, bp_, vp_);
+}
+
+void AdaptiveBackground::count_static(const ScanPoints& scan, const std::vector<uint8_t>& moving) {
+    const size_t n = size_t(scan.w) * scan.h;
+    if (bp_.absorb_static_scans <= 0) return;
+    if (prev_range_.size() != n) {
+        prev_range_.assign(n, 0.f);
+        static_scans_.assign(n, 0);
+    }
+    const float tol = bp_.absorb_tolerance;
+    for (size_t p = 0; p < n; ++p) {
+        const float r = scan.range_m[p];
+        if (moving[p] && std::fabs(r - prev_range_[p]) <= tol)
+            static_scans_[p] = uint8_t(std::min(255, static_scans_[p] + 1));
+        else
+            static_scans_[p] = 0;
+        prev_range_[p] = r;
+    }
+}
+
+void AdaptiveBackground::absorb_static(const ScanPoints& scan, const ScanGeometry& geom,
+                                       const VoxelSet& voxels, const std::vector<Object>& objects,
+                                       const std::vector<uint32_t>& object_track,
+                                       const std::vector<Track>& tracks) {
+    const int need = bp_.absorb_static_scans;
+    if (need <= 0 || phase_ != Phase::Ready || static_scans_.empty()) return;
+    std::vector<int> blocked_objects;
+    for (size_t i = 0; i < objects.size(); ++i) {
+        const Object& o = objects[i];
+        const bool tracked = i < object_track.size() && object_track[i] != 0;
+        if (o.person || tracked || near_track(tracks, o.centroid, track_radius_m_ + 0.5f * o.width))
+            blocked_objects.push_back(int(i));
+    }
+    std::vector<char> blocked;
+    keep_out_person_columns(voxels, objects, blocked_objects, column_rho(), blocked);
+    std::vector<int> which;
+    for (size_t i = 0; i < voxels.voxels.size(); ++i) {
+        // Within a track's ROI radius: a standing person's edges, the floor at its feet and
+        // fragments outside this scan's object stay put too, yet are no background.
+        if (blocked[i] || near_track(tracks, voxels.voxels[i].centre, track_radius_m_)) continue;
+        const SuperVoxel& v = voxels.voxels[i];
+        bool still = true;
+        for (int k = 0; k < v.count && still; ++k)
+            still = static_scans_[size_t(voxels.members[size_t(v.first + k)])] >= need;
+        if (still) which.push_back(int(i));
+    }
+    if (!which.empty()) model_.add(scan, geom, voxels, which, bp_, vp_);
+}
+
+std::vector<uint32_t> AdaptiveBackground::absorb_unmoved_tracks(
+    const ScanPoints& scan, const ScanGeometry& geom, const VoxelSet& voxels,
+    const std::vector<Object>& objects, const std::vector<uint32_t>& object_track,
+    const std::vector<Track>& tracks) {
+    std::vector<uint32_t> absorbed;
+    for (uint32_t id :
+         unmoved_tracks(tracks, phase_ == Phase::Ready, bp_, frame_period_s_, track_origins_)) {
+        std::vector<int> which;
+        for (size_t i = 0; i < objects.size() && i < object_track.size(); ++i)
+            if (object_track[i] == id)
+                which.insert(which.end(), objects[i].voxels.begin(), objects[i].voxels.end());
+        if (which.empty()) continue;  // not seen this scan: decide when it is
+        model_.add(scan, geom, voxels, which, bp_, vp_);
+        absorbed.push_back(id);
+    }
+    return absorbed;
+}
+
+void AdaptiveBackground::hold_unmoved_new_tracks(const std::vector<Track>& tracks,
+                                                 std::vector<TrackOutput>& reported) const {
+    if (!bp_.hold_unmoved_new_tracks) return;
+    auto unmoved = [&](const TrackOutput& out_track) {
+        for (const Track& t : tracks) {
+            if (t.id != out_track.id) continue;
+            const auto it = track_origins_.find(t.birth_id);
+            return it != track_origins_.end() && it->second.born_ready &&
+                   it->second.excursion <= bp_.hold_unmoved_radius;
+        }
+        return false;
+    };
+    reported.erase(std::remove_if(reported.begin(), reported.end(), unmoved), reported.end());
 }
 
 }  // namespace persontrack::perception

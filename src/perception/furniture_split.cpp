@@ -39,4 +39,20 @@ bool split_rising_column(const ScanPoints& scan, const VoxelSet& set, const Obje
     return true;
 }
 
+void split_furniture(const ScanPoints& scan, const VoxelSet& set, const SegmentationParams& seg,
+                     const ClassifierParams& cls, const GroundContext& ground,
+                     std::vector<Object>& objects) {
+    if (!seg.split_furniture) return;
+    const size_t n = objects.size();
+    for (size_t i = 0; i < n; ++i) {
+        // Only the shape voter votes "person", so a shape-rejected object is no person.
+        if (shape_vote(objects[i], cls, ground) > 0) continue;
+        Object column, rest;
+        if (!split_rising_column(scan, set, objects[i], seg, column, rest)) continue;
+        if (shape_vote(column, cls, ground) < 0) continue;
+        objects[i] = std::move(column);
+        objects.push_back(std::move(rest));
+    }
+}
+
 }  // namespace persontrack::perception

@@ -83,4 +83,23 @@ ScanGeometry make_scan_geometry(const ScanPoints& scan) {
     return g;
 }
 
+bool hidden_behind_closer(const ScanPoints& scan, const ScanGeometry& geom,
+                          const Eigen::Vector3f& c, float min_range) {
+    const float dist = c.norm();
+    if (dist <= 0 || !geom.valid()) return false;
+    const float el = std::asin(std::clamp(c.z() / dist, -1.f, 1.f));
+    const int col = geom.col_of(std::atan2(c.y(), c.x()));
+    int r0, r1;
+    geom.rows_within(el, geom.max_row_step, r0, r1);
+    int closer = 0, total = 0;
+    for (int r = r0; r <= r1; ++r)
+        for (int dc = -2; dc <= 2; ++dc) {
+            const int cc = ((col + dc) % scan.w + scan.w) % scan.w;
+            const float range = scan.range_m[size_t(r) * scan.w + cc];
+            ++total;
+            closer += range > min_range && range < dist - 0.4f;
+        }
+    return total > 0 && 2 * closer >= total;
+}
+
 }  // namespace persontrack::perception

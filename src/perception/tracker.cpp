@@ -12,23 +12,26 @@ namespace persontrack::perception {
 
 namespace {
 constexpr float kReferencePeriod = 0.1f;  // the thesis's gates are given at 10 Hz
-float bev(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
-    return (a.head<2>() - b.head<2>()).norm();
-}
 // Scans since the last person match, hidden ones included: what prediction grows with (the gate
 // grows with the missed ones only).
 int since_match(const Track& t) { return t.missed + t.coasted; }
 // A track unseen for a while is matched where it is predicted or where it was last seen: the
 // person may have stood or turned back behind what hid them.
 float match_distance(const Track& t, const Object& o, bool last_seen_too) {
-    const float d = bev(t.predicted, o.centroid);
-    return last_seen_too && since_match(t) > 0 ? std::min(d, bev(t.centre, o.centroid)) : d;
+    const float d = ground_distance(t.predicted, o.centroid);
+    return last_seen_too && since_match(t) > 0 ? std::min(d, ground_distance(t.centre, o.centroid))
+                                               : d;
 }
 // What revival keeps of a confirmed track: deleted now, or `live` (hidden, not deleted).
 LostTrack remembered(const Track& t, int scan, bool live) {
     return {t.id, t.centre.head<2>(), kept_height(t), scan, scan - since_match(t), live};
 }
 }  // namespace
+
+bool near_track(const std::vector<Track>& tracks, const Eigen::Vector3f& c, float radius) {
+    return std::any_of(tracks.begin(), tracks.end(),
+                       [&](const Track& t) { return ground_distance(t.centre, c) <= radius; });
+}
 
 Tracker::Tracker(const TrackerParams& params, float frame_period_s) {
     set_params(params, frame_period_s);
@@ -292,7 +295,7 @@ void Tracker::update(const std::vector<Object>& objects, const OcclusionQuery& o
             float best_d = rgate;
             for (size_t i = 0; i < objects.size(); ++i) {
                 if (used[i] || !loosely_person(objects[i])) continue;
-                const float d = bev(t.predicted, objects[i].centroid);
+                const float d = ground_distance(t.predicted, objects[i].centroid);
                 if (d <= best_d) {
                     best_d = d;
                     best = int(i);
@@ -324,7 +327,7 @@ void Tracker::update(const std::vector<Object>& objects, const OcclusionQuery& o
         const Object& o = objects[size_t(oi)];
         bool near_track = false;
         for (const auto& t : tracks_)
-            if (bev(t.centre, o.centroid) <= gate_for(t)) near_track = true;
+            if (ground_distance(t.centre, o.centroid) <= gate_for(t)) near_track = true;
         if (near_track) continue;
         Track t;
         t.id = t.birth_id = next_id_++;

@@ -1,14 +1,20 @@
-// Background model (thesis 4.2.1) with an O(1) per-point test for background subtraction (4.2.2).
+// Background model (thesis 4.2.1) with an O(1) per-point test for background subtraction (4.2.2),
+// and its upkeep: creation, calibration and the adaptive additions after start-up.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
+#include "persontrack/perception/frame_result.h"
 #include "persontrack/perception/params.h"
 #include "persontrack/perception/scan_geometry.h"
 #include "persontrack/perception/scan_points.h"
+#include "persontrack/perception/segmentation.h"
 #include "persontrack/perception/supervoxel.h"
+#include "persontrack/perception/tracker.h"
+#include "persontrack/perception/unmoved_tracks.h"
 
 namespace persontrack::perception {
 
@@ -64,6 +70,72 @@ private:
     std::vector<float> dir_x_, dir_y_, dir_z_;  // pixel rays of the sensor
     int live_ = 0;
     int w_ = 0, h_ = 0;
+};
+
+// The model through its life: built from the first scan (4.2.1), refined by the calibration
+// scans, then kept up to date with what stays put and is no person (adaptive background).
+class AdaptiveBackground {
+public:
+    // track_radius_m: a track's ROI radius, within which nothing joins the model.
+    AdaptiveBackground(const BackgroundParams& bp, const VoxelParams& vp, float track_radius_m,
+                       float frame_period_s);
+    // New settings; a changed voxel radius or radius factor rebuilds the model from the next scan.
+    void set_params(const BackgroundParams& bp, const VoxelParams& vp, float track_radius_m,
+                    float frame_period_s);
+    void forget();  // model, origins and counters (sensor restart, new lidar mode)
+
+    bool needs_creation() const { return phase_ == Phase::Create; }
+    bool ready() const { return phase_ == Phase::Ready; }
+    int size() const { return model_.size(); }
+    const BackgroundModel& model() const { return model_; }
+
+    // 4.2.1: every voxel of the first scan that is no person's.
+    void create(const ScanPoints& scan, const ScanGeometry& geom, const VoxelSet& voxels,
+                const std::vector<Object>& objects);
+    // 4.2.1 calibration (no-op once ready): what the model missed and is no person (nor near a
+    // track, nor near a person seen while building) joins it.
+    void calibrate(const ScanPoints& scan, const ScanGeometry& geom, const VoxelSet& voxels,
+                   const std::vector<Object>& objects, const std::vector<Track>& tracks);
+    // Retires voxels the sensor now sees through (when ready and enabled).
+    void retire_see_through(const ScanPoints& scan, const ScanGeometry& geom);
+    // Counts per pixel the scans a moving return stayed put (moving: per-pixel flags).
+    void count_static(const ScanPoints& scan, const std::vector<uint8_t>& moving);
+    // Voxels that stayed put for absorb_static_scans and belong to no person or track join the
+    // model (walls revealed from a start-up shadow, moved furniture). object_track: per object,
+    // the track it was assigned to or 0.
+    void absorb_static(const ScanPoints& scan, const ScanGeometry& geom, const VoxelSet& voxels,
+                       const std::vector<Object>& objects,
+                       const std::vector<uint32_t>& object_track, const std::vector<Track>& tracks);
+    // Tracks born after start-up that never moved are revealed surfaces: their objects join the
+    // model. Returns the ids of those tracks, for the tracker to drop.
+    std::vector<uint32_t> absorb_unmoved_tracks(const ScanPoints& scan, const ScanGeometry& geom,
+                                                const VoxelSet& voxels,
+                                                const std::vector<Object>& objects,
+                                                const std::vector<uint32_t>& object_track,
+                                                const std::vector<Track>& tracks);
+    // Persons walk into view: a track born after start-up is reported once it has moved.
+    void hold_unmoved_new_tracks(const std::vector<Track>& tracks,
+                                 std::vector<TrackOutput>& reported) const;
+
+private:
+    enum class Phase { Create, Calibrate, Ready };
+    // A background voxel makes static what lies within this of its centre (Alg. 2).
+    float column_rho() const { return bp_.radius_factor * vp_.radius; }
+    void add_non_person_voxels(const ScanPoints& scan, const ScanGeometry& geom,
+                               const VoxelSet& voxels, const std::vector<Object>& objects,
+                               const std::vector<Track>* near_tracks);
+
+    BackgroundParams bp_;
+    VoxelParams vp_;
+    float track_radius_m_ = 0;
+    float frame_period_s_ = 0;
+    BackgroundModel model_;
+    Phase phase_ = Phase::Create;
+    int calibration_left_ = 0;
+    std::vector<Eigen::Vector3f> person_memory_;  // person centroids seen while building
+    std::vector<float> prev_range_;               // last scan's ranges, for the static counters
+    std::vector<uint8_t> static_scans_;  // per pixel: scans it has been moving but unchanged
+    std::unordered_map<uint32_t, TrackOrigin> track_origins_;  // where each track appeared
 };
 
 }  // namespace persontrack::perception

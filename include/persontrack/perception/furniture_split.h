@@ -2,6 +2,9 @@
 // person (thesis 4.3 links touching voxels). The person is the column rising above the rest.
 #pragma once
 
+#include <vector>
+
+#include "persontrack/perception/classifier.h"
 #include "persontrack/perception/params.h"
 #include "persontrack/perception/scan_points.h"
 #include "persontrack/perception/segmentation.h"
@@ -14,5 +17,12 @@ namespace persontrack::perception {
 // leaves `column` and `rest` alone when there is no such column.
 bool split_rising_column(const ScanPoints& scan, const VoxelSet& set, const Object& obj,
                          const SegmentationParams& p, Object& column, Object& rest);
+
+// Every object the shape voter rejects (an object only the shape voter can make a person) whose
+// rising column it accepts becomes that column, and the rest is appended as another object.
+// Off unless seg.split_furniture.
+void split_furniture(const ScanPoints& scan, const VoxelSet& set, const SegmentationParams& seg,
+                     const ClassifierParams& cls, const GroundContext& ground,
+                     std::vector<Object>& objects);
 
 }  // namespace persontrack::perception

@@ -24,8 +24,8 @@ public:
     void reset();
 
 private:
-    struct State;
-    std::unique_ptr<State> state_;
+    struct Impl;  // the modules and what they keep between scans (pipeline.cpp)
+    std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace persontrack::perception

@@ -2,6 +2,7 @@
 // one.
 #pragma once
 
+#include <Eigen/Core>
 #include <vector>
 
 #include "persontrack/perception/scan_points.h"
@@ -29,6 +30,11 @@ struct ScanGeometry {
 
 // Reads the geometry from the per-pixel directions (the same for every scan of a sensor).
 ScanGeometry make_scan_geometry(const ScanPoints& scan);
+
+// Whether something closer than c (by 0.4 m, returns beyond min_range) covers at least half the
+// pixels around c's direction this scan: a track there is hidden, not gone.
+bool hidden_behind_closer(const ScanPoints& scan, const ScanGeometry& geom,
+                          const Eigen::Vector3f& c, float min_range);
 
 // Angular radius (rad) of a sphere of `radius` seen from distance `dist`, plus a safety margin.
 float cone_half_angle(float radius, float dist);

@@ -51,6 +51,14 @@ struct LostTrack {  // a confirmed track deleted for missed scans (or long hidde
     bool live = false;         // not deleted: hidden for revive_stale_s, so maybe still walking on
 };
 
+// Ground-plane (bird's-eye) distance between two points.
+inline float ground_distance(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+    return (a.head<2>() - b.head<2>()).norm();
+}
+
+// Whether some track's centre lies within `radius` of c on the ground plane.
+bool near_track(const std::vector<Track>& tracks, const Eigen::Vector3f& c, float radius);
+
 struct RoiSphere {
     Eigen::Vector3f centre{0, 0, 0};
     float radius = 0;
