@@ -200,6 +200,110 @@ Segment base_segment(ActionKind k, double t0, double dur, P2 p, double h, double
     return g;
 }
 
+// One person's script expanded into segments; the cursor (t, position, heading, walked
+// distance, held prop) moves along as actions are appended.
+struct ScriptCursor {
+    const Scenario& sc;
+    int person;
+    PersonTimeline& pt;
+    std::vector<PropEvent>& prop_events;
+    double t = 0, h = 0, s = 0;
+    P2 pos{0, 0};
+    int held = -1;
+
+    [[noreturn]] void fail(const Action& a, const std::string& why) const {
+        throw ScenarioError(sc.source + ":" + std::to_string(a.line) + ": script: " + why);
+    }
+    Segment& append(ActionKind k, double dur) {
+        pt.segments.push_back(base_segment(k, t, dur, pos, h, s, held >= 0));
+        return pt.segments.back();
+    }
+    void turn_to(double target, double min_time) {
+        const double d = wrap_angle(target - h);
+        const double dur = std::max(min_time, std::abs(d) / kTurnRate);
+        append(ActionKind::Turn, dur).h1 = h + d;
+        t += dur;
+        h = target;
+    }
+    void walk(const Action& a) {
+        for (const P2& q : a.path) {
+            const double dx = q[0] - pos[0], dy = q[1] - pos[1];
+            const double len = std::hypot(dx, dy);
+            if (len < 1e-6) continue;
+            const double target = std::atan2(dy, dx);
+            if (std::abs(wrap_angle(target - h)) > 0.35) turn_to(target, 0.2);
+            h = target;
+            Segment& g = append(ActionKind::Walk, len / a.speed);
+            g.p1 = q;
+            g.speed = a.speed;
+            t = g.t1;
+            s += len;
+            pos = q;
+        }
+    }
+    void pick_or_place(const Action& a) {
+        int prop = -1;
+        for (size_t k = 0; k < sc.props.size(); ++k)
+            if (sc.props[k].name == a.prop) prop = int(k);
+        if (prop < 0) fail(a, "unknown prop '" + a.prop + "'");
+        if (a.kind == ActionKind::Pick && held >= 0) fail(a, "already holding a prop");
+        if (a.kind == ActionKind::Place && held != prop)
+            fail(a, "placing prop '" + a.prop + "' that is not held");
+        Segment& g = append(a.kind, kPickTime);
+        g.prop = prop;
+        const double t1 = g.t1;
+        PropEvent e;
+        e.t = t + 0.5 * kPickTime;
+        e.prop = prop;
+        if (a.kind == ActionKind::Pick) {
+            e.holder = person;
+            held = prop;
+        } else {
+            e.at = {pos[0] + kPlaceReach * std::cos(h), pos[1] + kPlaceReach * std::sin(h)};
+            held = -1;
+        }
+        prop_events.push_back(e);
+        t = t1;
+    }
+    void act(const Action& a) {
+        switch (a.kind) {
+            case ActionKind::Walk:
+                return walk(a);
+            case ActionKind::Turn:
+                return turn_to(deg2rad(a.heading_deg), 0.4);
+            case ActionKind::Jump: {
+                Segment& g = append(a.kind, a.count * kJumpTime);
+                g.count = a.count;
+                t = g.t1;
+                return;
+            }
+            case ActionKind::Pick:
+            case ActionKind::Place:
+                return pick_or_place(a);
+            case ActionKind::WaitUntil: {
+                const double dur = std::max(0.0, a.duration - t);
+                if (dur > 0) {
+                    append(ActionKind::Stand, dur);
+                    t += dur;
+                }
+                return;
+            }
+            case ActionKind::Sit: {
+                const double dur = std::max(a.duration, 2.5);
+                append(a.kind, dur);
+                t += dur;
+                return;
+            }
+            default: {
+                Segment& g = append(a.kind, a.duration);
+                g.direction = a.direction;
+                t = g.t1;
+                return;
+            }
+        }
+    }
+};
+
 }  // namespace
 
 Timeline build_timeline(const Scenario& sc) {
@@ -208,104 +312,13 @@ Timeline build_timeline(const Scenario& sc) {
         const PersonSpec& spec = sc.persons[pi];
         PersonTimeline pt;
         pt.spec = &spec;
-        double t = spec.appear, h = deg2rad(spec.heading_deg), s = 0;
-        P2 pos = spec.start;
-        int held = -1;
-        auto fail = [&](const Action& a, const std::string& why) {
-            throw ScenarioError(sc.source + ":" + std::to_string(a.line) + ": script: " + why);
-        };
-        auto turn_to = [&](double target, double min_time) {
-            const double d = wrap_angle(target - h);
-            const double dur = std::max(min_time, std::abs(d) / kTurnRate);
-            Segment g = base_segment(ActionKind::Turn, t, dur, pos, h, s, held >= 0);
-            g.h1 = h + d;
-            pt.segments.push_back(g);
-            t += dur;
-            h = target;
-        };
-        for (const Action& a : spec.script) {
-            switch (a.kind) {
-                case ActionKind::Walk:
-                    for (const P2& q : a.path) {
-                        const double dx = q[0] - pos[0], dy = q[1] - pos[1];
-                        const double len = std::hypot(dx, dy);
-                        if (len < 1e-6) continue;
-                        const double target = std::atan2(dy, dx);
-                        if (std::abs(wrap_angle(target - h)) > 0.35) turn_to(target, 0.2);
-                        h = target;
-                        Segment g =
-                            base_segment(ActionKind::Walk, t, len / a.speed, pos, h, s, held >= 0);
-                        g.p1 = q;
-                        g.speed = a.speed;
-                        pt.segments.push_back(g);
-                        t = g.t1;
-                        s += len;
-                        pos = q;
-                    }
-                    break;
-                case ActionKind::Turn:
-                    turn_to(deg2rad(a.heading_deg), 0.4);
-                    break;
-                case ActionKind::Jump: {
-                    Segment g = base_segment(a.kind, t, a.count * kJumpTime, pos, h, s, held >= 0);
-                    g.count = a.count;
-                    pt.segments.push_back(g);
-                    t = g.t1;
-                    break;
-                }
-                case ActionKind::Pick:
-                case ActionKind::Place: {
-                    int prop = -1;
-                    for (size_t k = 0; k < sc.props.size(); ++k)
-                        if (sc.props[k].name == a.prop) prop = int(k);
-                    if (prop < 0) fail(a, "unknown prop '" + a.prop + "'");
-                    if (a.kind == ActionKind::Pick && held >= 0) fail(a, "already holding a prop");
-                    if (a.kind == ActionKind::Place && held != prop)
-                        fail(a, "placing prop '" + a.prop + "' that is not held");
-                    Segment g = base_segment(a.kind, t, kPickTime, pos, h, s, held >= 0);
-                    g.prop = prop;
-                    pt.segments.push_back(g);
-                    PropEvent e;
-                    e.t = t + 0.5 * kPickTime;
-                    e.prop = prop;
-                    if (a.kind == ActionKind::Pick) {
-                        e.holder = int(pi);
-                        held = prop;
-                    } else {
-                        e.at = {pos[0] + kPlaceReach * std::cos(h),
-                                pos[1] + kPlaceReach * std::sin(h)};
-                        held = -1;
-                    }
-                    tl.prop_events.push_back(e);
-                    t = g.t1;
-                    break;
-                }
-                case ActionKind::WaitUntil: {
-                    const double dur = std::max(0.0, a.duration - t);
-                    if (dur > 0) {
-                        pt.segments.push_back(
-                            base_segment(ActionKind::Stand, t, dur, pos, h, s, held >= 0));
-                        t += dur;
-                    }
-                    break;
-                }
-                case ActionKind::Sit: {
-                    const double dur = std::max(a.duration, 2.5);
-                    pt.segments.push_back(base_segment(a.kind, t, dur, pos, h, s, held >= 0));
-                    t += dur;
-                    break;
-                }
-                default: {
-                    Segment g = base_segment(a.kind, t, a.duration, pos, h, s, held >= 0);
-                    g.direction = a.direction;
-                    pt.segments.push_back(g);
-                    t = g.t1;
-                    break;
-                }
-            }
-        }
+        ScriptCursor cur{sc, int(pi), pt, tl.prop_events};
+        cur.t = spec.appear;
+        cur.h = deg2rad(spec.heading_deg);
+        cur.pos = spec.start;
+        for (const Action& a : spec.script) cur.act(a);
         // After the script: stand where the script ended, forever.
-        pt.segments.push_back(base_segment(ActionKind::Stand, t, 1e12, pos, h, s, held >= 0));
+        cur.append(ActionKind::Stand, 1e12);
         tl.persons.push_back(std::move(pt));
     }
     std::stable_sort(tl.prop_events.begin(), tl.prop_events.end(),

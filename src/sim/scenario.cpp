@@ -13,6 +13,13 @@ namespace persontrack::sim {
 
 namespace {
 
+struct WallName {
+    Wall wall;
+    const char* name;
+};
+constexpr WallName kWalls[] = {
+    {Wall::South, "south"}, {Wall::North, "north"}, {Wall::West, "west"}, {Wall::East, "east"}};
+
 struct Ctx {
     std::string source;
     [[noreturn]] void fail(const YAML::Node& n, const std::string& field,
@@ -131,12 +138,16 @@ void parse_room(const Ctx& cx, const YAML::Node& n, RoomSpec& r) {
         for (const auto& d : n["doorways"]) {
             cx.only(d, "room.doorways[]", {"wall", "at", "width", "height"});
             Doorway w;
-            cx.opt(d, "wall", w.wall, "doorway.");
+            std::string wall;
+            cx.opt(d, "wall", wall, "doorway.");
+            const auto it = std::find_if(std::begin(kWalls), std::end(kWalls),
+                                         [&](const WallName& k) { return wall == k.name; });
+            if (it == std::end(kWalls))
+                cx.fail(d["wall"], "doorway.wall", "south, north, west or east");
+            w.wall = it->wall;
             cx.opt(d, "at", w.at, "doorway.");
             cx.opt(d, "width", w.width, "doorway.");
             cx.opt(d, "height", w.height, "doorway.");
-            if (w.wall != "south" && w.wall != "north" && w.wall != "west" && w.wall != "east")
-                cx.fail(d["wall"], "doorway.wall", "south, north, west or east");
             cx.positive(d["width"], w.width, "doorway.width");
             r.doorways.push_back(w);
         }
@@ -323,6 +334,12 @@ void check_material(const Ctx& cx, const Scenario& s, const YAML::Node& where,
 }
 
 }  // namespace
+
+const char* to_string(Wall wall) {
+    for (const WallName& k : kWalls)
+        if (k.wall == wall) return k.name;
+    return "?";
+}
 
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name,
                         const std::string& base_dir) {

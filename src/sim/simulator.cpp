@@ -71,8 +71,23 @@ struct Simulator::State {
     Bins dyn_bins;
     std::vector<int> counts;
 
+    bool legacy = true;         // LEGACY profile: encoder counts, all-ones status
+    uint32_t max_range_mm = 0;  // the profile's range field
+
     void build_bins(const std::vector<Group>& groups, Bins& bins) const;
     void setup();
+    int mat(const std::string& name) const;  // material index, 0 for unknown
+    // Steps of Simulator::frame.
+    void close_group(uint32_t begin, const TruthBox& b);
+    ObjectTruth to_truth(const TruthBox& b, int id, const std::string& kind,
+                         const std::string& pose_name) const;
+    std::vector<int> place_props(double t_frame);
+    void place_persons(double t_frame, const std::vector<int>& prop_holder, FrameTruth& truth);
+    void place_movers(double t_frame, FrameTruth& truth);
+    void cast_scan(int index, SimFrame& out);
+    void shade_pixel(size_t i, Rng& rng, SimFrame& out);
+    void fill_columns(uint64_t frame_ns, uint16_t frame_id, ouster::LidarScan& scan) const;
+    void count_points(FrameTruth& truth) const;
     V3 to_sensor(V3 p) const { return pose.to_local(p - pose_t); }
     double scan_time(double t_frame, double x, double y) const;
     bool cast(size_t i, double& t, int& material, uint32_t& owner, V3& n) const;
@@ -110,6 +125,8 @@ void Simulator::State::build_bins(const std::vector<Group>& groups, Bins& bins) 
 void Simulator::State::setup() {
     info = make_sensor_info(sc.sensor, sc.base_dir);
     pf = ouster::make_packet_format(info);
+    legacy = pf.profile == ouster::LidarProfile::Legacy;
+    max_range_mm = legacy ? 0x000fffff : 0x0007ffff;
     tl = build_timeline(sc);
     w = info.columns_per_frame;
     h = info.pixels_per_column;
@@ -149,9 +166,6 @@ void Simulator::State::setup() {
     const V3 d0 = ray_ds[size_t(r0) * w];
     col0_azimuth = std::atan2(d0.y, d0.x) - deg2rad(-info.beam_azimuth_angles[size_t(r0)]);
 
-    auto mat = [&](const std::string& name) {
-        return std::max(0, find_material(sc.materials, name));
-    };
     mat_wall = mat(sc.room.wall_material);
     mat_floor = mat(sc.room.floor_material);
     mat_ceiling = mat(sc.room.ceiling_material);
@@ -196,7 +210,8 @@ double Simulator::State::room_exit(V3 o, V3 d, int& material, V3& n) const {
     const bool xwall = tx < ty;
     const double t = xwall ? tx : ty;
     const V3 q = o + d * t;
-    const char* wall = xwall ? (d.x > 0 ? "east" : "west") : (d.y > 0 ? "north" : "south");
+    const Wall wall =
+        xwall ? (d.x > 0 ? Wall::East : Wall::West) : (d.y > 0 ? Wall::North : Wall::South);
     const double along = xwall ? q.y : q.x;
     for (const Doorway& dw : sc.room.doorways) {
         if (dw.wall != wall || std::abs(along - dw.at) > 0.5 * dw.width || q.z > dw.height)
@@ -273,74 +288,69 @@ const ouster::PacketFormat& Simulator::format() const { return state_->pf; }
 int Simulator::frame_count() const { return state_->frames; }
 double Simulator::frame_period_s() const { return 1.0 / state_->info.frames_per_second; }
 
-void Simulator::frame(int index, SimFrame& out) {
-    State& s = *state_;
-    const Scenario& sc = s.sc;
-    const int w = s.w, h = s.h;
-    const double t_frame = double(index) / s.info.frames_per_second;
-    const uint64_t frame_ns = s.start_ns + uint64_t(index) * s.period_ns;
-    Rng rng(mix_seed(s.opt.seed, uint64_t(index), 1));
+void Simulator::State::close_group(uint32_t begin, const TruthBox& b) {
+    Group g;
+    g.begin = begin;
+    g.end = uint32_t(dyn_prims.size());
+    g.centre = b.centre;
+    g.radius =
+        0.5 * std::sqrt(b.width * b.width + b.length * b.length + b.height * b.height) + 0.02;
+    dyn_groups.push_back(g);
+}
 
-    // Moving things, each posed at the moment the sweep passes over it (rolling shutter).
-    s.dyn_prims.clear();
-    s.dyn_groups.clear();
-    out.truth = FrameTruth{};
-    out.truth.index = index;
-    out.truth.frame_id = uint16_t((sc.sensor.frame_id_start + index) & 0xffff);
-    out.truth.sensor_time_ns = frame_ns;
-    auto to_truth = [&](const TruthBox& b, int id, const std::string& kind,
-                        const std::string& pose) {
-        ObjectTruth o;
-        o.id = id;
-        o.kind = kind;
-        const V3 c = s.to_sensor(b.centre);
-        o.x = c.x;
-        o.y = c.y;
-        o.z = c.z;
-        o.width = b.width;
-        o.length = b.length;
-        o.height = b.height;
-        double hd = b.heading - deg2rad(sc.sensor.yaw_deg);
-        hd = std::atan2(std::sin(hd), std::cos(hd));
-        o.heading = hd;
-        o.pose = pose;
-        return o;
-    };
-    auto close_group = [&](uint32_t begin, const TruthBox& b) {
-        Group g;
-        g.begin = begin;
-        g.end = uint32_t(s.dyn_prims.size());
-        g.centre = b.centre;
-        g.radius =
-            0.5 * std::sqrt(b.width * b.width + b.length * b.length + b.height * b.height) + 0.02;
-        s.dyn_groups.push_back(g);
-    };
-    std::vector<int> prop_holder(sc.props.size(), -1);
+ObjectTruth Simulator::State::to_truth(const TruthBox& b, int id, const std::string& kind,
+                                       const std::string& pose_name) const {
+    ObjectTruth o;
+    o.id = id;
+    o.kind = kind;
+    const V3 c = to_sensor(b.centre);
+    o.x = c.x;
+    o.y = c.y;
+    o.z = c.z;
+    o.width = b.width;
+    o.length = b.length;
+    o.height = b.height;
+    double hd = b.heading - deg2rad(sc.sensor.yaw_deg);
+    hd = std::atan2(std::sin(hd), std::cos(hd));
+    o.heading = hd;
+    o.pose = pose_name;
+    return o;
+}
+
+int Simulator::State::mat(const std::string& name) const {
+    return std::max(0, find_material(sc.materials, name));
+}
+
+// Props lying about (not held); returns who holds each prop (-1: nobody).
+std::vector<int> Simulator::State::place_props(double t_frame) {
+    std::vector<int> holder(sc.props.size(), -1);
     for (size_t p = 0; p < sc.props.size(); ++p) {
-        const PropState ps = prop_state(sc, s.tl, int(p), t_frame);
-        prop_holder[p] = ps.holder;
+        const PropState ps = prop_state(sc, tl, int(p), t_frame);
+        holder[p] = ps.holder;
         if (ps.holder >= 0) continue;
         const PropSpec& spec = sc.props[p];
-        const uint32_t begin = uint32_t(s.dyn_prims.size());
-        const uint8_t m = uint8_t(std::max(0, find_material(sc.materials, spec.material)));
-        s.dyn_prims.push_back(make_box({ps.at[0], ps.at[1], 0.5 * spec.size[2]},
-                                       {0.5 * spec.size[0], 0.5 * spec.size[1], 0.5 * spec.size[2]},
-                                       Frame3{}, m, 0));
+        const uint32_t begin = uint32_t(dyn_prims.size());
+        const uint8_t m = uint8_t(mat(spec.material));
+        dyn_prims.push_back(make_box({ps.at[0], ps.at[1], 0.5 * spec.size[2]},
+                                     {0.5 * spec.size[0], 0.5 * spec.size[1], 0.5 * spec.size[2]},
+                                     Frame3{}, m, 0));
         TruthBox b;
-        b.centre = s.dyn_prims.back().c;
+        b.centre = dyn_prims.back().c;
         b.width = spec.size[1];
         b.length = spec.size[0];
         b.height = spec.size[2];
         close_group(begin, b);
     }
-    auto mat = [&](const std::string& name) {
-        return std::max(0, find_material(sc.materials, name));
-    };
+    return holder;
+}
+
+void Simulator::State::place_persons(double t_frame, const std::vector<int>& prop_holder,
+                                     FrameTruth& truth) {
     for (size_t p = 0; p < sc.persons.size(); ++p) {
         const PersonSpec& spec = sc.persons[p];
-        BodyState st = person_state(s.tl.persons[p], t_frame);
+        BodyState st = person_state(tl.persons[p], t_frame);
         if (!st.present) continue;
-        st = person_state(s.tl.persons[p], s.scan_time(t_frame, st.x, st.y));
+        st = person_state(tl.persons[p], scan_time(t_frame, st.x, st.y));
         if (!st.present) continue;
         const PropSpec* held = nullptr;
         int held_mat = 0;
@@ -351,117 +361,139 @@ void Simulator::frame(int index, SimFrame& out) {
             }
         if (!held) st.pose = st.pose == "carry" ? "walk" : st.pose;
         MaterialIds ids{mat(spec.shirt), mat(spec.trousers), mat(spec.skin), mat(spec.hair),
-                        s.mat_shoes};
-        const uint32_t begin = uint32_t(s.dyn_prims.size());
-        const TruthBox b =
-            add_person(spec, st, ids, held, held_mat, uint32_t(spec.id), s.dyn_prims);
+                        mat_shoes};
+        const uint32_t begin = uint32_t(dyn_prims.size());
+        const TruthBox b = add_person(spec, st, ids, held, held_mat, uint32_t(spec.id), dyn_prims);
         close_group(begin, b);
-        out.truth.persons.push_back(to_truth(b, spec.id, "person", st.pose));
+        truth.persons.push_back(to_truth(b, spec.id, "person", st.pose));
     }
+}
+
+void Simulator::State::place_movers(double t_frame, FrameTruth& truth) {
     for (const MoverSpec& m : sc.movers) {
         MoverState ms = mover_state(m, t_frame);
-        if (m.kind != "door") ms = mover_state(m, s.scan_time(t_frame, ms.x, ms.y));
-        const uint32_t begin = uint32_t(s.dyn_prims.size());
-        const TruthBox b = add_mover(m, ms, mat(m.material), uint32_t(m.id), s.dyn_prims);
+        if (m.kind != "door") ms = mover_state(m, scan_time(t_frame, ms.x, ms.y));
+        const uint32_t begin = uint32_t(dyn_prims.size());
+        const TruthBox b = add_mover(m, ms, mat(m.material), uint32_t(m.id), dyn_prims);
         close_group(begin, b);
-        out.truth.movers.push_back(to_truth(b, m.id, m.kind,
-                                            m.kind == "door" ? (ms.moving ? "swinging" : "still")
-                                                             : (ms.moving ? "moving" : "still")));
+        truth.movers.push_back(to_truth(b, m.id, m.kind,
+                                        m.kind == "door" ? (ms.moving ? "swinging" : "still")
+                                                         : (ms.moving ? "moving" : "still")));
     }
-    s.build_bins(s.dyn_groups, s.dyn_bins);
+}
 
-    // Cast every pixel and apply the sensor model.
+// Pixel i: the cast ray through the sensor model (noise, dropout, faint returns, intensities).
+void Simulator::State::shade_pixel(size_t i, Rng& rng, SimFrame& out) {
     ouster::LidarScan& scan = out.scan;
-    if (scan.w != w || scan.h != h) scan = ouster::LidarScan(w, h, false);
+    scan.range[i] = 0;
+    scan.signal[i] = 0;
+    scan.reflectivity[i] = 0;
+    if (!in_window[i % size_t(w)]) {  // outside the azimuth window: no data at all
+        scan.near_ir[i] = 0;
+        return;
+    }
+    double t;
+    int material;
+    uint32_t owner;
+    V3 nrm;
+    const bool hit = cast(i, t, material, owner, nrm);
+    const Material& m = sc.materials[size_t(material)];
+    const SensorSpec& ss = sc.sensor;
+    const double u_drop = rng.uniform(), noise = rng.normal(), u_sig = rng.normal();
+    const double u_nir = rng.normal();
+    const double ambient = hit ? m.ambient : 0.05;
+    scan.near_ir[i] = uint16_t(std::clamp(30.0 + 420.0 * ambient + 10.0 * u_nir, 0.0, 65535.0));
+    if (!hit || t < ss.min_range_m || t > ss.max_range_m) return;
+    if (u_drop < ss.dropout + m.dropout) return;
+    const double cosi = std::clamp(-dot(nrm, ray_d[i]), 0.05, 1.0);
+    const double r = std::max(t + ss.range_noise_m * noise, 0.001);
+    const uint32_t mm = uint32_t(std::min<double>(std::lround(r * 1000.0), max_range_mm));
+    if (mm == 0) return;
+    const double sig = m.reflectivity * cosi * kSignalScale / std::max(r * r, 0.25);
+    const double photons = sig + std::sqrt(sig) * u_sig;  // shot noise
+    if (photons < 3.0) return;  // too faint to detect: dark surfaces far away or at grazing angles
+    scan.range[i] = mm;
+    scan.signal[i] = uint16_t(std::clamp(photons, 1.0, 65535.0));
+    // Calibrated reflectivity: albedo, a little incidence falloff, a few percent noise.
+    const double refl = m.reflectivity * (0.3 + 0.7 * cosi) * (1.0 + 0.05 * rng.normal());
+    scan.reflectivity[i] =
+        uint8_t(refl <= 1.0 ? std::clamp(std::lround(refl * 100.0), 1L, 100L)
+                            : std::clamp(100L + std::lround((refl - 1.0) * 20.0), 101L, 255L));
+    out.owner[i] = owner;
+    if (owner) counts[owner]++;
+    const V3 q = ray_os[i] + ray_ds[i] * t;
+    out.hit_xyz[3 * i] = float(q.x);
+    out.hit_xyz[3 * i + 1] = float(q.y);
+    out.hit_xyz[3 * i + 2] = float(q.z);
+}
+
+void Simulator::State::cast_scan(int index, SimFrame& out) {
+    Rng rng(mix_seed(opt.seed, uint64_t(index), 1));
+    if (out.scan.w != w || out.scan.h != h) out.scan = ouster::LidarScan(w, h, false);
     const size_t n = size_t(w) * h;
     out.owner.assign(n, 0);
     out.hit_xyz.assign(3 * n, 0.0f);
     int max_id = 0;
     for (const auto& p : sc.persons) max_id = std::max(max_id, p.id);
     for (const auto& m : sc.movers) max_id = std::max(max_id, m.id);
-    s.counts.assign(size_t(max_id) + 1, 0);
-    const bool legacy = s.pf.profile == ouster::LidarProfile::Legacy;
-    const uint32_t max_range_mm = legacy ? 0x000fffff : 0x0007ffff;
-    const SensorSpec& ss = sc.sensor;
-    for (size_t i = 0; i < n; ++i) {
-        double t;
-        int material;
-        uint32_t owner;
-        V3 nrm;
-        if (!s.in_window[i % size_t(w)]) {  // outside the azimuth window: no data at all
-            scan.range[i] = 0;
-            scan.signal[i] = 0;
-            scan.reflectivity[i] = 0;
-            scan.near_ir[i] = 0;
-            continue;
-        }
-        const bool hit = s.cast(i, t, material, owner, nrm);
-        const Material& m = sc.materials[size_t(material)];
-        const double u_drop = rng.uniform(), noise = rng.normal(), u_sig = rng.normal();
-        const double u_nir = rng.normal();
-        const double ambient = hit ? m.ambient : 0.05;
-        scan.near_ir[i] = uint16_t(std::clamp(30.0 + 420.0 * ambient + 10.0 * u_nir, 0.0, 65535.0));
-        scan.range[i] = 0;
-        scan.signal[i] = 0;
-        scan.reflectivity[i] = 0;
-        if (!hit || t < ss.min_range_m || t > ss.max_range_m) continue;
-        if (u_drop < ss.dropout + m.dropout) continue;
-        const double cosi = std::clamp(-dot(nrm, s.ray_d[i]), 0.05, 1.0);
-        const double r = std::max(t + ss.range_noise_m * noise, 0.001);
-        const uint32_t mm = uint32_t(std::min<double>(std::lround(r * 1000.0), max_range_mm));
-        if (mm == 0) continue;
-        scan.range[i] = mm;
-        const double sig = m.reflectivity * cosi * kSignalScale / std::max(r * r, 0.25);
-        const double photons = sig + std::sqrt(sig) * u_sig;  // shot noise
-        if (photons < 3.0) {  // too faint to detect: dark surfaces far away or at grazing angles
-            scan.range[i] = 0;
-            continue;
-        }
-        scan.signal[i] = uint16_t(std::clamp(photons, 1.0, 65535.0));
-        // Calibrated reflectivity: albedo, a little incidence falloff, a few percent noise.
-        const double refl = m.reflectivity * (0.3 + 0.7 * cosi) * (1.0 + 0.05 * rng.normal());
-        scan.reflectivity[i] =
-            uint8_t(refl <= 1.0 ? std::clamp(std::lround(refl * 100.0), 1L, 100L)
-                                : std::clamp(100L + std::lround((refl - 1.0) * 20.0), 101L, 255L));
-        out.owner[i] = owner;
-        if (owner) s.counts[owner]++;
-        const V3 q = s.ray_os[i] + s.ray_ds[i] * t;
-        out.hit_xyz[3 * i] = float(q.x);
-        out.hit_xyz[3 * i + 1] = float(q.y);
-        out.hit_xyz[3 * i + 2] = float(q.z);
-    }
+    counts.assign(size_t(max_id) + 1, 0);
+    for (size_t i = 0; i < n; ++i) shade_pixel(i, rng, out);
+}
+
+// Column headers as the decoder leaves them: outside the window it keeps nothing (status 0).
+void Simulator::State::fill_columns(uint64_t frame_ns, uint16_t frame_id,
+                                    ouster::LidarScan& scan) const {
     std::fill(scan.flags.begin(), scan.flags.end(), uint8_t(0));
     int valid = 0;
     for (int c = 0; c < w; ++c) {
-        const bool in = s.in_window[size_t(c)];
+        const bool in = in_window[size_t(c)];
         valid += in;
-        // Outside the window the decoder keeps nothing of a column (status 0), so neither do we.
-        scan.timestamp[size_t(c)] = in ? frame_ns + uint64_t(c) * s.period_ns / uint64_t(w) : 0;
+        scan.timestamp[size_t(c)] = in ? frame_ns + uint64_t(c) * period_ns / uint64_t(w) : 0;
         scan.measurement_id[size_t(c)] = in ? uint16_t(c) : 0;
         scan.status[size_t(c)] = !in ? 0 : legacy ? 0xffffffffu : 0x1u;
         scan.encoder_count[size_t(c)] =
             in && legacy ? uint32_t(uint64_t(c) * 90112 / uint64_t(w)) : 0;
     }
-    scan.frame_id = out.truth.frame_id;
-    scan.init_id = legacy ? 0 : s.info.init_id;
-    scan.prod_sn = legacy ? 0 : std::strtoull(s.info.prod_sn.c_str(), nullptr, 10);
+    scan.frame_id = frame_id;
+    scan.init_id = legacy ? 0 : info.init_id;
+    scan.prod_sn = legacy ? 0 : std::strtoull(info.prod_sn.c_str(), nullptr, 10);
     scan.packets = 0;
-    for (int c = 0; c < w; c += s.pf.columns_per_packet)
-        for (int k = c; k < std::min(w, c + s.pf.columns_per_packet); ++k)
-            if (s.in_window[size_t(k)]) {
+    for (int c = 0; c < w; c += pf.columns_per_packet)
+        for (int k = c; k < std::min(w, c + pf.columns_per_packet); ++k)
+            if (in_window[size_t(k)]) {
                 ++scan.packets;
                 break;
             }
     scan.valid_columns = valid;
+}
+
+void Simulator::State::count_points(FrameTruth& truth) const {
+    for (auto* list : {&truth.persons, &truth.movers})
+        for (auto& o : *list) {
+            o.points = counts[size_t(o.id)];
+            o.visible = o.points >= kVisibleMinPoints;
+        }
+}
+
+void Simulator::frame(int index, SimFrame& out) {
+    State& s = *state_;
+    const double t_frame = double(index) / s.info.frames_per_second;
+    const uint64_t frame_ns = s.start_ns + uint64_t(index) * s.period_ns;
     out.index = index;
-    for (auto& o : out.truth.persons) {
-        o.points = s.counts[size_t(o.id)];
-        o.visible = o.points >= kVisibleMinPoints;
-    }
-    for (auto& o : out.truth.movers) {
-        o.points = s.counts[size_t(o.id)];
-        o.visible = o.points >= kVisibleMinPoints;
-    }
+    out.truth = FrameTruth{};
+    out.truth.index = index;
+    out.truth.frame_id = uint16_t((s.sc.sensor.frame_id_start + index) & 0xffff);
+    out.truth.sensor_time_ns = frame_ns;
+    // Moving things, each posed at the moment the sweep passes over it (rolling shutter).
+    s.dyn_prims.clear();
+    s.dyn_groups.clear();
+    const std::vector<int> prop_holder = s.place_props(t_frame);
+    s.place_persons(t_frame, prop_holder, out.truth);
+    s.place_movers(t_frame, out.truth);
+    s.build_bins(s.dyn_groups, s.dyn_bins);
+    s.cast_scan(index, out);
+    s.fill_columns(frame_ns, out.truth.frame_id, out.scan);
+    s.count_points(out.truth);
 }
 
 std::vector<io::UdpDatagram> Simulator::datagrams(const SimFrame& f) const {

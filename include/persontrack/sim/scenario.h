@@ -39,9 +39,12 @@ struct SensorSpec {
     std::string prod_sn = "992101000280";
 };
 
+enum class Wall : uint8_t { South, North, West, East };  // y=0, y=W, x=0, x=L
+const char* to_string(Wall wall);
+
 struct Doorway {
-    std::string wall;  // south (y=0), north (y=W), west (x=0), east (x=L)
-    double at = 0;     // centre along the wall, metres from the room's origin corner
+    Wall wall = Wall::North;
+    double at = 0;  // centre along the wall, metres from the room's origin corner
     double width = 0.9;
     double height = 2.1;
 };
