@@ -24,10 +24,29 @@ sensor:
   receive_buffer_bytes: 8388608
   # An ERROR line goes to clients when no lidar packet arrived for this many seconds.
   no_data_timeout_s: 2.0
-  # Timeout of the metadata HTTP request.
+  # Timeout of each HTTP request to the sensor (metadata, sensor.configure).
   http_timeout_s: 5.0
   # Complete scans waiting for the pipeline; when full, the oldest is dropped (newest wins).
   scan_queue: 2
+  # First contact (docs/sensor-setup.md): at start, set the sensor (sensor.host above) to send
+  # here, through its HTTP API (/api/v1/sensor/config, FW 2.x and 3.x): udp_dest below,
+  # udp_port_lidar/udp_port_imu = lidar_port/imu_port, operating_mode NORMAL, and the modes
+  # below that are not "". Only values that differ are sent; the sensor then reinitialises
+  # (the daemon waits for it) and the metadata is fetched afterwards. Not persisted on the
+  # sensor: it is redone at every start. Needs fixed (non-zero) ports.
+  configure: false
+  # Where the sensor sends: "auto" (this host's address on the route to the sensor, or
+  # multicast_group when set) or an IP address.
+  udp_dest: auto
+  # 512x10, 512x20, 1024x10, 1024x20, 2048x10, 4096x5; "" keeps the sensor's.
+  lidar_mode: ""
+  # TIME_FROM_INTERNAL_OSC, TIME_FROM_SYNC_PULSE_IN, TIME_FROM_PTP_1588; "" keeps the sensor's.
+  timestamp_mode: ""
+  # Lidar packet profile: LEGACY, RNG19_RFL8_SIG16_NIR16, RNG15_RFL8_NIR8,
+  # RNG19_RFL8_SIG16_NIR16_DUAL; "" keeps the sensor's.
+  udp_profile_lidar: ""
+  # Seconds to wait for the sensor to report RUNNING again after a change.
+  reinit_timeout_s: 60.0
 
 # The person detection and tracking method (the thesis's Methodology chapter). A preset sets
 # every value; keys given here then override single values.

@@ -94,7 +94,8 @@ struct Schema {
     std::map<std::string, bool> sections;  // every proper prefix of a leaf
 
     Schema() {
-        for (auto keys : {detail::daemon_keys(), detail::pipeline_keys()})
+        for (auto keys :
+             {detail::daemon_keys(), detail::sensor_configure_keys(), detail::pipeline_keys()})
             for (auto& k : keys) {
                 for (size_t dot = k.path.find('.'); dot != std::string::npos;
                      dot = k.path.find('.', dot + 1))
@@ -209,6 +210,12 @@ DaemonConfig load_config(const std::string& path, const std::vector<Override>& o
 }
 
 void check_environment(const DaemonConfig& c) {
+    if (c.sensor.configure && c.sensor.host.empty())
+        throw ConfigError(c.source + ": sensor.configure: needs sensor.host, the sensor to set up");
+    if (c.sensor.configure && (c.sensor.lidar_port == 0 || c.sensor.imu_port == 0))
+        throw ConfigError(c.source +
+                          ": sensor.configure: needs fixed sensor.lidar_port and sensor.imu_port "
+                          "(0 picks a port the sensor cannot be told)");
     if (!c.sensor.host.empty()) return;  // fetched from the sensor at start
     std::error_code ec;
     if (!std::filesystem::is_regular_file(c.sensor.metadata, ec))

@@ -77,5 +77,6 @@ Setter choice_key(Get get, std::vector<std::string> choices) {
 // pipeline.* (config_pipeline_keys.cpp, mirrors perception/params.h) and everything else.
 std::vector<Key> pipeline_keys();
 std::vector<Key> daemon_keys();
+std::vector<Key> sensor_configure_keys();  // config_sensor_configure_keys.cpp
 
 }  // namespace persontrack::daemon::detail

@@ -12,6 +12,7 @@
 #include "daemon_state.h"
 #include "persontrack/daemon/metadata_source.h"
 #include "persontrack/daemon/offline_replay.h"
+#include "persontrack/daemon/sensor_configure.h"
 #include "persontrack/daemon/systemd_notify.h"
 #include "persontrack/exit_codes.h"
 #include "persontrack/ouster/metadata.h"
@@ -94,6 +95,11 @@ void Daemon::start() {
             throw DaemonError(s.options.replay_path + ": no such file", kExitNoInput);
         s.info = replay_metadata(s.config, s.options.replay_path, s.metadata_from);
     } else {
+        try {
+            if (s.config.sensor.configure) configure_sensor(s.config.sensor);
+        } catch (const SensorHttpError& e) {
+            throw DaemonError(std::string("sensor.configure: ") + e.what(), e.exit_code);
+        }
         try {
             s.info = obtain_metadata(s.config.sensor, s.metadata_from);
         } catch (const MetadataSourceError& e) {

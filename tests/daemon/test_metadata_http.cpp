@@ -134,7 +134,8 @@ TEST_CASE("persontrackd sensor.host: 404, garbage, unreachable give one error li
           "[daemon][http]") {
     // Proves a sensor that cannot be asked (HTTP error, nothing listening) ends the daemon with
     // EX_IOERR and a sensor that answers nonsense with EX_DATAERR, each with one log line that
-    // names the URL and the reason; with a metadata file present the daemon falls back to it.
+    // names the URL and the reason (the error body's own message too); with a metadata file
+    // present the daemon falls back to it.
     const auto dir = pt_test::scratch_dir("http-bad");
     const std::string log = (dir / "d.log").string();
     SECTION("404") {
@@ -144,7 +145,7 @@ TEST_CASE("persontrackd sensor.host: 404, garbage, unreachable give one error li
         CHECK(d.wait(10) == persontrack::kExitIoErr);
         CHECK(critical_line(d.log()) ==
               "persontrackd: [critical] metadata: http://" + host +
-                  "/api/v1/sensor/metadata: HTTP 404 Not Found (and no file "
+                  "/api/v1/sensor/metadata: HTTP 404 Not Found: no such thing (and no file "
                   "/nonexistent/sensor.json)");
     }
     SECTION("garbage") {

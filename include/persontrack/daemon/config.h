@@ -41,6 +41,13 @@ struct SensorConfig {
     double no_data_timeout_s = 2.0;  // ERROR line when no lidar packet for this long
     double http_timeout_s = 5.0;     // metadata fetch
     int scan_queue = 2;              // complete scans waiting for the pipeline (newest wins)
+    // sensor.configure: at start, set these on the sensor (host) over its HTTP API.
+    bool configure = false;
+    std::string udp_dest = "auto";   // "auto": this host's address on the route to the sensor
+    std::string lidar_mode;          // "" keeps the sensor's, e.g. "1024x10"
+    std::string timestamp_mode;      // "" keeps the sensor's, e.g. "TIME_FROM_PTP_1588"
+    std::string udp_profile_lidar;   // "" keeps the sensor's, e.g. "RNG19_RFL8_SIG16_NIR16"
+    double reinit_timeout_s = 60.0;  // wait for the sensor to run again after a change
 };
 
 struct TcpConfig {
@@ -97,7 +104,8 @@ DaemonConfig load_config(const std::string& path, const std::vector<Override>& o
 DaemonConfig parse_config(const std::string& yaml_text, const std::string& source_name,
                           const std::vector<Override>& overrides = {});
 
-// Checks what needs the file system (metadata file present when no sensor host). Throws.
+// Checks what a live start needs (metadata file when no sensor host; sensor.configure needs
+// the host and fixed ports). Throws.
 void check_environment(const DaemonConfig& config);
 
 }  // namespace persontrack::daemon
