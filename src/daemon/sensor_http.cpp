@@ -6,6 +6,7 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <chrono>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "persontrack/output/endpoint.h"

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <boost/asio/ip/udp.hpp>
 #include <chrono>
+#include <cstdio>
 #include <thread>
 
 #include "persontrack/daemon/sensor_http.h"
