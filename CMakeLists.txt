@@ -164,7 +164,9 @@ if(PERSONTRACK_TESTS)
     if(TARGET persontrackd)
       add_dependencies(test_${layer} persontrackd)
     endif()
+    # A test that printed PT_SKIP's marker (tests/support/paths.h) counts as skipped, not passed.
     catch_discover_tests(test_${layer} TEST_PREFIX "${layer}: "
-                         WORKING_DIRECTORY "${CMAKE_BINARY_DIR}")
+                         WORKING_DIRECTORY "${CMAKE_BINARY_DIR}"
+                         PROPERTIES SKIP_REGULAR_EXPRESSION "PT_TEST_SKIPPED: ")
   endforeach()
 endif()

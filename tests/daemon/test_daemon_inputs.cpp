@@ -119,9 +119,7 @@ TEST_CASE("persontrackd input: multicast group", "[daemon][input]") {
     // Proves sensor.multicast_group: both sockets join the group and get every packet sent to
     // the group address (and only there: nothing is sent to the daemon's unicast address).
     if (!multicast_loopback_works()) {
-        WARN("SKIPPED: this host does not deliver multicast to " << kGroup
-                                                                 << " back to a local member");
-        return;
+        PT_SKIP("this host does not deliver multicast to " << kGroup << " back to a local member");
     }
     const auto& p = pt_test::sim_packets(kFrames);
     pd::Daemon d(pt_test::loopback_config(p.meta, "0.0.0.0", {{"sensor.multicast_group", kGroup}}),

@@ -134,8 +134,7 @@ TEST_CASE("persontrackd sensor.host: 404, garbage, unreachable give one error li
           "[daemon][http]") {
     // Proves a sensor that cannot be asked (HTTP error, nothing listening) ends the daemon with
     // EX_IOERR and a sensor that answers nonsense with EX_DATAERR, each with one log line that
-    // names the URL and the reason (the error body's own message too); with a metadata file
-    // present the daemon falls back to it.
+    // names the URL and the reason (the error body's own message too).
     const auto dir = pt_test::scratch_dir("http-bad");
     const std::string log = (dir / "d.log").string();
     SECTION("404") {
@@ -177,18 +176,21 @@ TEST_CASE("persontrackd sensor.host: 404, garbage, unreachable give one error li
                   0) == 0);
         CHECK(err.find("refused") != std::string::npos);
     }
-    SECTION("404 with a metadata file: the file is used") {
-        PT_REQUIRE_SAMPLES();
-        MiniHttp server(http::status::not_found, "");
-        const std::string host = "127.0.0.1:" + std::to_string(server.port());
-        const std::string file =
-            (pt_test::samples_dir() / "OS-1-32-G_v2.1.1_1024x10.json").string();
-        pt_test::Child d(daemon_args(host, file), log);
-        const int tcp = d.wait_log_int(R"(track stream on tcp \S+ \(port (\d+)\))", 10);
-        CHECK(tcp > 0);
-        CHECK(d.log().find("metadata from " + file + " (sensor: http://" + host +
-                           "/api/v1/sensor/metadata: HTTP 404 Not Found)") != std::string::npos);
-        d.signal(SIGTERM);
-        CHECK(d.wait(5) == 0);
-    }
+}
+
+TEST_CASE("persontrackd sensor.host: on a 404 the metadata file is used", "[daemon][http]") {
+    // Proves the file is the fallback: the daemon starts on it and its log says why.
+    // Its own test case, so that without the real samples only this one is reported skipped.
+    PT_REQUIRE_SAMPLES();
+    const auto dir = pt_test::scratch_dir("http-fallback");
+    MiniHttp server(http::status::not_found, "");
+    const std::string host = "127.0.0.1:" + std::to_string(server.port());
+    const std::string file = (pt_test::samples_dir() / "OS-1-32-G_v2.1.1_1024x10.json").string();
+    pt_test::Child d(daemon_args(host, file), (dir / "d.log").string());
+    const int tcp = d.wait_log_int(R"(track stream on tcp \S+ \(port (\d+)\))", 10);
+    CHECK(tcp > 0);
+    CHECK(d.log().find("metadata from " + file + " (sensor: http://" + host +
+                       "/api/v1/sensor/metadata: HTTP 404 Not Found)") != std::string::npos);
+    d.signal(SIGTERM);
+    CHECK(d.wait(5) == 0);
 }

@@ -9,8 +9,7 @@
 TEST_CASE("systemd units verify clean", "[systemd]") {
     // Proves the units parse with no warnings: a typo in a directive would be reported here.
     if (std::system("command -v systemd-analyze >/dev/null 2>&1") != 0) {
-        WARN("SKIPPED: systemd-analyze is not installed");
-        return;
+        PT_SKIP("systemd-analyze is not installed");
     }
     const auto dir = pt_test::scratch_dir("units");
     for (const auto* name : {"persontrackd.service", "persontrackd@.service"}) {

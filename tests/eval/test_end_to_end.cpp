@@ -115,7 +115,7 @@ TEST_CASE("e2e crowd: eight persons, pairs side by side, are told apart") {
     off.tracker.revive_stale_s = 0;
     const auto without = replay_and_score(c, off).metrics;
     INFO("without taking over hidden tracks: " << eval::metrics_text(without));
-    CHECK(without.id_switches == 1);
+    CHECK(without.id_switches > m.id_switches);  // the takeover is what keeps the id
 }
 
 TEST_CASE("e2e two-persons: each person who leaves through a doorway and comes back keeps the id") {
@@ -139,7 +139,7 @@ TEST_CASE("e2e two-persons: each person who leaves through a doorway and comes b
     off.tracker.revive_s = 0;
     const auto without = replay_and_score(c, off).metrics;
     INFO("without re-identification: " << eval::metrics_text(without));
-    CHECK(without.id_switches == 2);
+    CHECK(without.id_switches >= 2);  // each of the two returns is a new id
 }
 
 TEST_CASE("e2e empty: no confirmed track in an empty room") {

@@ -10,8 +10,7 @@ TEST_CASE("systemd units: systemd-analyze security exposure below 2.0", "[system
     // Proves the hardening is in effect as systemd scores it: dropping an option (e.g.
     // PrivateUsers=, IPAddressDeny=) or widening the sockets raises the score past the bound.
     if (std::system("command -v systemd-analyze >/dev/null 2>&1") != 0) {
-        WARN("SKIPPED: systemd-analyze is not installed");
-        return;
+        PT_SKIP("systemd-analyze is not installed");
     }
     for (const auto* name : {"persontrackd.service", "persontrackd@.service"}) {
         INFO(name);

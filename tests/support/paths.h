@@ -1,11 +1,12 @@
 // Where tests find the shared Ouster samples, the source tree and the built binaries.
 #pragma once
 
-#include <filesystem>
-#include <string>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <filesystem>
+#include <iostream>
+#include <string>
 
 namespace pt_test {
 
@@ -17,15 +18,22 @@ inline std::filesystem::path samples_dir() { return shared_dir() / "ouster-sampl
 inline std::string persontrack_bin() { return (binary_dir() / "persontrack").string(); }
 inline std::string persontrackd_bin() { return (binary_dir() / "persontrackd").string(); }
 
-// Real-capture tests need ../shared/ouster-samples beside the checkout; say so plainly if absent.
-#define PT_REQUIRE_SAMPLES()                                                                   \
-    do {                                                                                       \
-        if (!std::filesystem::exists(pt_test::samples_dir())) {                                \
-            WARN("SKIPPED: " << pt_test::samples_dir().string()                                \
-                             << " is absent; the real-capture checks need ../shared beside "  \
-                                "the checkout");                                               \
-            return;                                                                            \
-        }                                                                                      \
+// Skips the running test case: prints the marker ctest looks for (SKIP_REGULAR_EXPRESSION in
+// CMakeLists.txt), so the summary counts it as skipped, never as passed. The marker stands for
+// the whole test case: call it before any check, never inside a SECTION.
+#define PT_SKIP(reason)                                          \
+    do {                                                         \
+        std::cout << "PT_TEST_SKIPPED: " << reason << std::endl; \
+        WARN("skipped: " << reason);                             \
+        return;                                                  \
+    } while (0)
+
+// Real-capture tests need the Ouster samples: "" when they are there, else why not (paths.cpp).
+std::string samples_missing();
+#define PT_REQUIRE_SAMPLES()                                                                \
+    do {                                                                                    \
+        if (const std::string pt_missing = pt_test::samples_missing(); !pt_missing.empty()) \
+            PT_SKIP(pt_missing);                                                            \
     } while (0)
 
 // A scratch folder per test run, removed by the OS tmp cleaner; unique per process.
