@@ -19,10 +19,15 @@ sensor:
   multicast_group: ""
   # Accept packets only from this source address (others are dropped and counted); empty: all.
   source_filter: ""
+  # Let other sockets bind the same UDP ports (SO_REUSEADDR). false: a port another process
+  # holds (say a second persontrackd) stops the start with exit 74 instead of the two sharing
+  # the packets. With multicast_group set the ports are always shared, as group members do.
+  reuse_port: false
   # SO_RCVBUF asked for each socket. The kernel caps it at net.core.rmem_max; the daemon warns
   # once when it got less (install systemd/99-persontrack.conf to raise the cap).
   receive_buffer_bytes: 8388608
-  # An ERROR line goes to clients when no lidar packet arrived for this many seconds.
+  # No lidar packet for this many seconds: an ERROR line to clients (and to clients connecting
+  # later, after VERSION), the tracks end and the background is rebuilt once data is back.
   no_data_timeout_s: 2.0
   # Timeout of each HTTP request to the sensor (metadata, sensor.configure).
   http_timeout_s: 5.0
@@ -269,8 +274,12 @@ output:
     max_datagram_bytes: 1472
     # TTL (hop limit) of multicast datagrams.
     multicast_ttl: 1
+    # Seconds between VERSION datagrams (one is sent at start and after a reload or a sensor
+    # restart too), so a listener that joins later learns proto_major; 0: only those.
+    version_interval_s: 10.0
   file:
-    # JSON Lines file receiving every line; empty disables.
+    # JSON Lines file receiving every line; empty disables. A VERSION line comes first in each
+    # file (at start, after each rotation, and when the sensor or preset changes).
     path: ""
     # Rotate to PATH.1 (PATH.2, ...) when the file would grow past this; 0 never rotates.
     max_bytes: 0
@@ -280,5 +289,7 @@ output:
   status_interval_s: 1.0
 
 log:
-  # trace, debug, info, warn, error, critical or off.
+  # trace, debug, info, warn, error, critical or off. debug adds a line per processed scan
+  # (tracks, timings) and the reasons for each reset; trace adds packet anomalies (at most a
+  # few lines every 10 s each).
   level: info

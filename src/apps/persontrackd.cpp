@@ -18,7 +18,9 @@ int main(int argc, char** argv) {
     std::vector<std::string> sets;
     bool check = false, loop = false;
     app.add_option("-c,--config", config_path, "YAML config (see config/persontrack.yaml)");
-    app.add_flag("--check-config", check, "validate the config (and metadata file) and exit");
+    app.add_flag("--check-config", check,
+                 "validate the config and load the metadata file (or --replay's X.json) as the "
+                 "start would, then exit (0 ok, 78 config, 65 bad metadata, 66 missing)");
     app.add_option("--set", sets, "override one key: key.path=value (repeatable)");
     app.add_option("--replay", replay, "feed FILE.pcap through the daemon instead of UDP sockets");
     app.add_option("--rate", rate, "replay speed: a factor of capture time, or max")
@@ -57,8 +59,15 @@ int main(int argc, char** argv) {
         std::cerr << "persontrackd: " << e.what() << "\n";
         return persontrack::kExitConfig;
     }
-    if (check) {
-        std::cout << (config_path.empty() ? "<defaults>" : config_path) << ": ok\n";
+    if (check) {  // the metadata too, with the message and exit code start-up would give
+        try {
+            const std::string meta = pd::check_metadata(config, replay);
+            std::cout << (config_path.empty() ? "<defaults>" : config_path) << ": ok (" << meta
+                      << ")\n";
+        } catch (const pd::DaemonError& e) {
+            std::cerr << "persontrackd: " << e.what() << "\n";
+            return e.exit_code;
+        }
         return persontrack::kExitOk;
     }
 

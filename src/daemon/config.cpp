@@ -116,6 +116,7 @@ void apply(DaemonConfig& c, const std::string& path, const YAML::Node& value,
     Place place{source, path, value.Mark().line >= 0 ? value.Mark() : key_mark};
     if (auto it = s.leaves.find(path); it != s.leaves.end()) {
         it->second(c, value, place);
+        c.given[path] = YAML::Dump(value);
         return;
     }
     if (!s.sections.count(path)) {
@@ -202,11 +203,35 @@ DaemonConfig parse_config(const std::string& yaml_text, const std::string& sourc
 
 DaemonConfig load_config(const std::string& path, const std::vector<Override>& overrides) {
     if (path.empty()) return parse_config("", "<defaults>", overrides);
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw ConfigError(path + ": is a directory, not a config file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw ConfigError(path + ": cannot read config file");
     std::ostringstream text;
     text << in.rdbuf();
     return parse_config(text.str(), path, overrides);
+}
+
+std::vector<std::string> restart_keys_changed(const DaemonConfig& running,
+                                              const DaemonConfig& fresh) {
+    const auto restart_only = [](const std::string& key) {
+        return key.rfind("sensor.", 0) == 0 || key == "output.tcp.listen" ||
+               key == "output.tcp.send_buffer_bytes";
+    };
+    // A key unset on one side has its default there: compare what each side says, or "".
+    const auto said = [](const DaemonConfig& c, const std::string& key) {
+        const auto it = c.given.find(key);
+        return it == c.given.end() ? std::string() : it->second;
+    };
+    std::vector<std::string> changed;
+    for (const auto* side : {&running, &fresh})
+        for (const auto& [key, value] : side->given)
+            if (restart_only(key) && said(running, key) != said(fresh, key) &&
+                std::find(changed.begin(), changed.end(), key) == changed.end())
+                changed.push_back(key);
+    std::sort(changed.begin(), changed.end());
+    return changed;
 }
 
 void check_environment(const DaemonConfig& c) {

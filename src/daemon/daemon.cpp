@@ -40,6 +40,28 @@ ouster::SensorInfo replay_metadata(const DaemonConfig& c, const std::string& pca
 
 }  // namespace
 
+std::string check_metadata(const DaemonConfig& c, const std::string& replay_path) {
+    std::string from;
+    ouster::SensorInfo info;
+    if (!replay_path.empty()) {
+        if (!std::filesystem::exists(replay_path))
+            throw DaemonError(replay_path + ": no such file", kExitNoInput);
+        info = replay_metadata(c, replay_path, from);
+    } else if (!c.sensor.host.empty()) {
+        return "metadata from sensor.host " + c.sensor.host + " at start (not fetched now)";
+    } else {
+        try {
+            info = obtain_metadata(c.sensor, from);  // the file: no host to ask
+        } catch (const MetadataSourceError& e) {
+            throw DaemonError(std::string("metadata: ") + e.what(), e.exit_code);
+        }
+    }
+    if (info.columns_per_frame <= 0 || info.pixels_per_column <= 0)  // as start() judges it
+        throw DaemonError(from + ": no usable lidar mode / pixels_per_column", kExitDataErr);
+    return from + ": " + info.prod_line + " " + info.lidar_mode + " " +
+           ouster::to_string(info.udp_profile_lidar);
+}
+
 void Daemon::State::teardown() {
     State& s = *this;
     notify_stopping();
@@ -139,10 +161,7 @@ void Daemon::start() {
         o.disconnect_dropped = static_cast<size_t>(s.config.output.tcp.disconnect_dropped);
         o.send_buffer_bytes = s.config.output.tcp.send_buffer_bytes;
         try {
-            s.tcp = std::make_unique<output::TcpServer>(s.io_out, o, [&s] {
-                std::lock_guard<std::mutex> lock(s.version_mutex);
-                return s.version;
-            });
+            s.tcp = std::make_unique<output::TcpServer>(s.io_out, o, [&s] { return s.greeting(); });
         } catch (const std::exception& e) {
             throw DaemonError(e.what(), kExitIoErr);
         }

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "daemon_state.h"
+#include "packet_trace.h"
 #include "persontrack/daemon/logging.h"
 #include "persontrack/daemon/metadata_source.h"
 #include "persontrack/exit_codes.h"
@@ -46,6 +47,7 @@ void Daemon::State::start_input() {
     o.multicast_group = config.sensor.multicast_group;
     o.source_filter = config.sensor.source_filter;
     o.receive_buffer_bytes = config.sensor.receive_buffer_bytes;
+    o.reuse_port = config.sensor.reuse_port || !config.sensor.multicast_group.empty();
     o.port = config.sensor.lidar_port;
     const bool shared_port =
         config.sensor.lidar_port != 0 && config.sensor.lidar_port == config.sensor.imu_port;
@@ -63,6 +65,10 @@ void Daemon::State::start_input() {
             imu_rx = std::make_unique<io::UdpReceiver>(
                 io_in, o, [this](const uint8_t* d, size_t n, uint64_t) { on_imu(d, n); });
         }
+    } catch (const io::UdpPortInUse& e) {
+        throw DaemonError(std::string(e.what()) +
+                              " (another persontrackd? set sensor.reuse_port: true to share it)",
+                          kExitIoErr);
     } catch (const std::exception& e) {
         throw DaemonError(e.what(), kExitIoErr);
     }
@@ -94,8 +100,12 @@ void Daemon::State::on_imu(const uint8_t* data, size_t size) {
 void Daemon::State::on_lidar(const uint8_t* data, size_t size, uint64_t rx_ns) {
     last_packet_ns = steady_ns();
     note_packet(mode_check, batcher->format(), data, size);
+    const bool tracing = spdlog::should_log(spdlog::level::trace);  // log.level: trace
+    const ouster::BatcherCounters before =
+        tracing ? batcher->counters() : ouster::BatcherCounters{};
     const bool done = batcher->add(data, size, scratch);
     const auto& c = batcher->counters();
+    if (tracing) trace_packet_anomalies(before, c, size);
     if (done) check_lidar_mode(c);
     if (done && !mode_check.mismatched) {
         ScanItem item;

@@ -1,5 +1,6 @@
 // VERSION and STATUS lines: the shared formats of output/track_json.h plus the daemon's own
-// fields (timestamp mode, receive counters, pipeline timings), appended after them.
+// fields (timestamp mode, receive counters, pipeline timings), appended after them; and the
+// greeting a new TCP client gets (VERSION, then the conditions holding now).
 #include <nlohmann/json.hpp>
 
 #include "daemon_state.h"
@@ -23,6 +24,28 @@ std::string daemon_version_line(const ouster::SensorInfo& info, const std::strin
     j["timestamp_mode"] = info.timestamp_mode.empty() ? "unknown" : info.timestamp_mode;
     j["frame"] = "sensor";
     return j.dump();
+}
+
+std::vector<std::string> Daemon::State::greeting() {
+    std::lock_guard<std::mutex> lock(version_mutex);
+    std::vector<std::string> lines{version};
+    for (const auto& [key, line] : conditions) lines.push_back(line);
+    return lines;
+}
+
+std::string Daemon::State::version_now() {
+    std::lock_guard<std::mutex> lock(version_mutex);
+    return version;
+}
+
+void Daemon::State::set_condition(const std::string& key, const std::string& error_line) {
+    std::lock_guard<std::mutex> lock(version_mutex);
+    conditions[key] = error_line;
+}
+
+void Daemon::State::clear_condition(const std::string& key) {
+    std::lock_guard<std::mutex> lock(version_mutex);
+    conditions.erase(key);
 }
 
 std::string daemon_status_line(const StatusInputs& s) {
@@ -61,6 +84,7 @@ std::string daemon_status_line(const StatusInputs& s) {
     j["pipeline_ms_max"] = std::round(s.pipeline_ms_max * 100) / 100;
     j["timestamp_mode"] = s.timestamp_mode.empty() ? "unknown" : s.timestamp_mode;
     j["source"] = s.source;
+    j["last_packet_age_s"] = std::round(s.last_packet_age_s * 1000) / 1000;
     return j.dump();
 }
 

@@ -9,6 +9,7 @@
 #include <boost/asio/steady_timer.hpp>
 #include <chrono>
 #include <condition_variable>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -96,6 +97,9 @@ struct Daemon::State {
     std::unique_ptr<output::TcpServer> tcp;
     std::mutex version_mutex;
     std::string version;  // the VERSION line new clients get
+    // ERROR lines of conditions holding now (key -> line), sent to new clients after VERSION;
+    // guarded by version_mutex.
+    std::map<std::string, std::string> conditions;
 
     std::atomic<bool> stopping{false};
     std::mutex stop_mutex;
@@ -121,6 +125,11 @@ struct Daemon::State {
     void publish_input_counters();
     void check_lidar_mode(const ouster::BatcherCounters& counters);
     void publish_counters_tick();
+    // daemon_lines.cpp: what a new TCP client gets first, and the conditions in it
+    std::vector<std::string> greeting();
+    std::string version_now();
+    void set_condition(const std::string& key, const std::string& error_line);
+    void clear_condition(const std::string& key);
     // daemon_worker.cpp
     class Worker;  // the worker thread's own state and the steps of its loop
     void worker_loop();

@@ -19,6 +19,7 @@ struct StatusInputs {
     int clients = 0, tracks = 0, columns_per_packet = 16;
     bool background_ready = false;
     std::string timestamp_mode, source;
+    double last_packet_age_s = 0;  // since the last datagram on the lidar port (or the start)
 };
 
 std::string daemon_status_line(const StatusInputs& inputs);

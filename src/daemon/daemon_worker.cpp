@@ -48,7 +48,7 @@ public:
           next_status_(Steady::now() + status_period_),
           source_(s.options.replay_path.empty() ? "live" : "replay") {
         try {
-            sinks_.configure(s.config.output);
+            sinks_.configure(s.config.output, s.version_now());
         } catch (const std::exception& e) {
             spdlog::error("output: {}", e.what());  // start() checked these; keep running without
         }
@@ -61,14 +61,15 @@ public:
             const auto now = Steady::now();
             pet_watchdog(now);
             if (s_.reload_requested.exchange(false)) reload(now);
-            if (s_.reset_requested.exchange(false)) tracker_.reset();
+            if (s_.reset_requested.exchange(false)) reset_for_input();
             send_pending_errors();
             if (got) process_scan(item);
             check_silence(now);
             if (now >= next_status_) send_status(now);
+            sinks_.tick(now);
             if (!got) stop_after_replay();
         }
-        if (sinks_.file) sinks_.file->flush();
+        sinks_.flush();
     }
 
 private:
@@ -80,10 +81,13 @@ private:
 
     void emit(const std::string& line) {
         if (s_.tcp) s_.tcp->publish(line);
-        if (sinks_.udp) sinks_.udp->send_line(line);
-        if (sinks_.file) sinks_.file->write(line);
+        sinks_.line(line);
     }
-    void emit_error(const std::string& message) { emit(output::error_line(message, host_ns())); }
+    std::string emit_error(const std::string& message) {
+        std::string line = output::error_line(message, host_ns());
+        emit(line);
+        return line;
+    }
 
     // A stuck pipeline stops these pings: systemd restarts us.
     void pet_watchdog(Steady::time_point now) {
@@ -102,18 +106,20 @@ private:
                 s_.tcp->set_limits(fresh.output.tcp.queue_lines,
                                    fresh.output.tcp.disconnect_dropped,
                                    fresh.output.tcp.max_clients);
-            sinks_.configure(fresh.output);
+            const std::string version = daemon_version_line(geometry_, fresh.pipeline.preset);
+            sinks_.configure(fresh.output, version);
             set_log_level(fresh.log.level);
+            {  // new clients learn the preset now running
+                std::lock_guard<std::mutex> lock(s_.version_mutex);
+                s_.version = version;
+            }
+            report_ignored(fresh);  // s_.config keeps the running sensor.* to compare next time
             DaemonConfig& c = s_.config;
             c.pipeline = fresh.pipeline;
             c.frame_period_set = fresh.frame_period_set;
             c.output = fresh.output;
             c.log = fresh.log;
             status_period_ = status_period_of(c.output);
-            {  // new clients learn the preset now running
-                std::lock_guard<std::mutex> lock(s_.version_mutex);
-                s_.version = daemon_version_line(geometry_, c.pipeline.preset);
-            }
             next_status_ = std::min(next_status_, now + status_period_);
             spdlog::info("reloaded {} (pipeline and output settings; sensor.* needs a restart)",
                          fresh.source);
@@ -121,6 +127,25 @@ private:
             spdlog::error("reload failed, keeping the running settings: {}", e.what());
         }
         notify_ready();
+    }
+
+    // Keys only a restart applies: one line naming those the new file changes.
+    void report_ignored(const DaemonConfig& fresh) {
+        const std::vector<std::string> keys = restart_keys_changed(s_.config, fresh);
+        if (keys.empty()) return;
+        std::string list;
+        for (const auto& k : keys) list += (list.empty() ? "" : ", ") + k;
+        spdlog::warn(
+            "reload: {} changed but only apply at a restart; still running with the old "
+            "values",
+            list);
+    }
+
+    // The input thread saw a sensor restart or the lidar mode fit the metadata again.
+    void reset_for_input() {
+        tracker_.reset();
+        last_tracks_ = 0;
+        spdlog::debug("background and tracks reset: sensor restart or lidar mode back in step");
     }
 
     // Errors the input thread found (metadata or lidar mode mismatch) go out from here.
@@ -138,6 +163,9 @@ private:
         if (generation == generation_) return;
         geometry_ = current_info(s_, generation_);
         tracker_.set_geometry(geometry_, effective_params(s_.config, geometry_));
+        sinks_.set_version(s_.version_now());  // UDP and file readers learn the new sensor
+        spdlog::debug("new sensor geometry {} {}: background and tracks reset", geometry_.prod_line,
+                      geometry_.lidar_mode);
     }
 
     void process_scan(const ScanItem& item) {
@@ -148,31 +176,47 @@ private:
             return FrameStamp{host_ns(), latency};
         });
         if (s_.tcp) s_.tcp->publish(t.line);
-        if (sinks_.file) sinks_.file->write(t.line);
-        if (sinks_.udp) sinks_.udp->send_frame(t.result, t.stamp.time_ns, t.stamp.latency_ms);
-        if (sinks_.file) sinks_.file->flush();
+        sinks_.frame(t.result, t.line, t.stamp.time_ns, t.stamp.latency_ms);
         ++s_.frames_processed;
         pipeline_ms_.add(t.processing_s * 1e3);
         latency_.add(ms_between(item.complete, Steady::now()));
         last_tracks_ = static_cast<int>(t.result.tracks.size());
         last_background_ = t.result.background_ready;
+        spdlog::debug(
+            "frame {}: {} tracks, {} tentative, {} persons of {} objects, {} moving points, "
+            "background {} ({} voxels), pipeline {:.2f} ms, latency {:.2f} ms",
+            t.result.frame_id, t.result.tracks.size(), t.result.tentative.size(), t.result.persons,
+            t.result.objects, t.result.moving_points,
+            t.result.background_ready ? "ready" : "building", t.result.background_voxels,
+            t.processing_s * 1e3, t.stamp.latency_ms);
     }
 
-    // No lidar packet for sensor.no_data_timeout_s: one ERROR line, and one log line when back.
+    int64_t since_last_packet_ns(Steady::time_point now) const {
+        return std::chrono::duration_cast<std::chrono::nanoseconds>(now.time_since_epoch())
+                   .count() -
+               s_.last_packet_ns.load();
+    }
+
+    // No lidar packet for sensor.no_data_timeout_s: one ERROR line, which clients connecting
+    // later get too; the tracks end (no person is claimed on stale data) and the background is
+    // rebuilt from the first scan once data is back (the sensor may have been moved meanwhile).
     void check_silence(Steady::time_point now) {
-        const int64_t since_ns =
-            std::chrono::duration_cast<std::chrono::nanoseconds>(now.time_since_epoch()).count() -
-            s_.last_packet_ns.load();
+        const int64_t since_ns = since_last_packet_ns(now);
         const bool silent =
             since_ns > static_cast<int64_t>(s_.config.sensor.no_data_timeout_s * 1e9);
         if (silent && !no_data_reported_ && !s_.replay_done) {
-            const std::string msg = "no data from the sensor for " +
-                                    std::to_string(static_cast<int>(since_ns / 1000000000)) + " s";
-            spdlog::warn("{}", msg);
-            emit_error(msg);
+            // The timeout that passed: "2 s" by default, "0.5 s" when set below a second.
+            const std::string msg = fmt::format("no data from the sensor for {:g} s",
+                                                s_.config.sensor.no_data_timeout_s);
+            log_limited(spdlog::level::warn, "no-data", msg + "; tracks ended");
+            s_.set_condition("no_data", emit_error(msg));
+            tracker_.reset();
+            last_tracks_ = 0;
             no_data_reported_ = true;
         } else if (!silent && no_data_reported_) {
-            spdlog::info("sensor data is back");
+            log_limited(spdlog::level::info, "data-back",
+                        "sensor data is back; background and tracks start afresh");
+            s_.clear_condition("no_data");
             no_data_reported_ = false;
         }
     }
@@ -193,6 +237,7 @@ private:
         st.columns_per_packet = geometry_.columns_per_packet;
         st.timestamp_mode = geometry_.timestamp_mode;
         st.source = source_;
+        st.last_packet_age_s = static_cast<double>(since_last_packet_ns(now)) * 1e-9;
         if (s_.tcp) {
             st.clients = s_.tcp->counters().clients;
             st.clients_dropped_lines = s_.tcp->counters().dropped_lines;

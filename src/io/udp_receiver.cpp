@@ -77,13 +77,16 @@ UdpReceiver::UdpReceiver(asio::io_context& io, const UdpReceiverOptions& o, UdpH
     s.open(ep.protocol(), ec);
     if (ec) fail(ec.message());
     if (bind_addr.is_v6()) s.set_option(asio::ip::v6_only(false), ec);  // also take IPv4
-    s.set_option(udp::socket::reuse_address(true), ec);
+    if (o.reuse_port) s.set_option(udp::socket::reuse_address(true), ec);
     state_->asked = o.receive_buffer_bytes;
     s.set_option(asio::socket_base::receive_buffer_size(o.receive_buffer_bytes), ec);
     asio::socket_base::receive_buffer_size got;
     s.get_option(got, ec);
     state_->granted = ec ? 0 : got.value();
     s.bind(ep, ec);
+    if (ec == asio::error::address_in_use)
+        throw UdpPortInUse(where + ": port " + std::to_string(o.port) +
+                           " is already in use by another socket");
     if (ec) fail(ec.message());
     if (!o.multicast_group.empty()) {
         const auto group = asio::ip::make_address(o.multicast_group, ec);

@@ -21,6 +21,7 @@ void FileSink::open() {
     std::error_code ec;
     const auto n = fs::file_size(options_.path, ec);
     size_ = ec ? 0 : n;
+    if (!options_.header.empty()) put(options_.header);  // readers learn the format first
 }
 
 void FileSink::rotate() {
@@ -36,9 +37,21 @@ void FileSink::rotate() {
     open();
 }
 
+bool FileSink::put(const std::string& line) {
+    if (!file_ || std::fwrite(line.data(), 1, line.size(), file_) != line.size() ||
+        std::fputc('\n', file_) == EOF) {
+        ++errors_;
+        return false;
+    }
+    size_ += line.size() + 1;
+    return true;
+}
+
 bool FileSink::write(const std::string& line) {
     const uint64_t n = line.size() + 1;
-    if (options_.max_bytes > 0 && size_ > 0 && size_ + n > options_.max_bytes) {
+    // A file holding only its header takes the line even past max_bytes (no endless rotation).
+    const uint64_t header = options_.header.empty() ? 0 : options_.header.size() + 1;
+    if (options_.max_bytes > 0 && size_ > header && size_ + n > options_.max_bytes) {
         try {
             rotate();
         } catch (const std::runtime_error&) {
@@ -46,13 +59,13 @@ bool FileSink::write(const std::string& line) {
             return false;
         }
     }
-    if (!file_ || std::fwrite(line.data(), 1, line.size(), file_) != line.size() ||
-        std::fputc('\n', file_) == EOF) {
-        ++errors_;
-        return false;
-    }
-    size_ += n;
-    return true;
+    return put(line);
+}
+
+void FileSink::set_header(const std::string& line) {
+    if (line == options_.header) return;
+    options_.header = line;
+    if (!line.empty()) put(line);
 }
 
 void FileSink::flush() {

@@ -56,12 +56,12 @@ struct TcpServer::State : std::enable_shared_from_this<TcpServer::State> {
     asio::io_context& io;
     tcp::acceptor acceptor;
     TcpServerOptions options;
-    std::function<std::string()> greeting;
+    TcpServer::Greeting greeting;
     std::list<std::shared_ptr<Client>> clients;
     TcpServerCounters counters;
     bool stopping = false;
 
-    State(asio::io_context& ctx, const TcpServerOptions& o, std::function<std::string()> g)
+    State(asio::io_context& ctx, const TcpServerOptions& o, TcpServer::Greeting g)
         : io(ctx), acceptor(ctx), options(o), greeting(std::move(g)) {}
 
     void start() {
@@ -82,35 +82,37 @@ struct TcpServer::State : std::enable_shared_from_this<TcpServer::State> {
     }
 
     void accept() {
-        acceptor.async_accept([self = shared_from_this()](boost::system::error_code ec,
-                                                          tcp::socket s) {
-            if (ec || self->stopping) return;
-            if (static_cast<int>(self->clients.size()) >= self->options.max_clients) {
-                ++self->counters.refused;
-                auto line =
-                    make_line(error_line("too many clients (max_clients " +
-                                             std::to_string(self->options.max_clients) + ")",
-                                         now_ns()));
-                boost::system::error_code ignored;
-                asio::write(s, asio::buffer(*line), ignored);  // tiny; fits the socket buffer
-                s.close(ignored);
-            } else {
-                boost::system::error_code ignored;
-                s.set_option(tcp::no_delay(true), ignored);
-                if (self->options.send_buffer_bytes > 0)
-                    s.set_option(
-                        asio::socket_base::send_buffer_size(self->options.send_buffer_bytes),
-                        ignored);
-                auto c = std::make_shared<Client>(std::move(s));
-                self->clients.push_back(c);
-                ++self->counters.accepted;
-                self->counters.clients = static_cast<int>(self->clients.size());
-                c->queue.push_back(make_line(self->greeting ? self->greeting() : std::string()));
-                self->read(c);
-                self->write(c);
-            }
-            self->accept();
-        });
+        acceptor.async_accept(
+            [self = shared_from_this()](boost::system::error_code ec, tcp::socket s) {
+                if (ec || self->stopping) return;
+                if (static_cast<int>(self->clients.size()) >= self->options.max_clients) {
+                    ++self->counters.refused;
+                    auto line =
+                        make_line(error_line("too many clients (max_clients " +
+                                                 std::to_string(self->options.max_clients) + ")",
+                                             now_ns()));
+                    boost::system::error_code ignored;
+                    asio::write(s, asio::buffer(*line), ignored);  // tiny; fits the socket buffer
+                    s.close(ignored);
+                } else {
+                    boost::system::error_code ignored;
+                    s.set_option(tcp::no_delay(true), ignored);
+                    if (self->options.send_buffer_bytes > 0)
+                        s.set_option(
+                            asio::socket_base::send_buffer_size(self->options.send_buffer_bytes),
+                            ignored);
+                    auto c = std::make_shared<Client>(std::move(s));
+                    self->clients.push_back(c);
+                    ++self->counters.accepted;
+                    self->counters.clients = static_cast<int>(self->clients.size());
+                    if (self->greeting)
+                        for (auto& g : self->greeting())
+                            c->queue.push_back(make_line(std::move(g)));
+                    self->read(c);
+                    self->write(c);
+                }
+                self->accept();
+            });
     }
 
     // Clients never send anything we need; reading only tells us when they go away.
@@ -202,8 +204,7 @@ struct TcpServer::State : std::enable_shared_from_this<TcpServer::State> {
     }
 };
 
-TcpServer::TcpServer(asio::io_context& io, const TcpServerOptions& options,
-                     std::function<std::string()> greeting)
+TcpServer::TcpServer(asio::io_context& io, const TcpServerOptions& options, Greeting greeting)
     : state_(std::make_shared<State>(io, options, std::move(greeting))) {
     state_->start();
 }

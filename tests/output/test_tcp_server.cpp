@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <memory>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -23,9 +24,11 @@ struct ServerThread {
     std::unique_ptr<TcpServer> server;
     std::thread thread;
 
-    explicit ServerThread(const TcpServerOptions& o) {
-        server = std::make_unique<TcpServer>(io, o,
-                                             [] { return std::string("{\"class\":\"VERSION\"}"); });
+    explicit ServerThread(
+        const TcpServerOptions& o, TcpServer::Greeting greeting = [] {
+            return std::vector<std::string>{"{\"class\":\"VERSION\"}"};
+        }) {
+        server = std::make_unique<TcpServer>(io, o, std::move(greeting));
         thread = std::thread([this] { io.run(); });
     }
     ~ServerThread() {
@@ -168,6 +171,30 @@ TEST_CASE("shutdown flushes queued lines then closes every client", "[tcp]") {
     while (a.read_line(line)) ++n;
     CHECK(n == 21);  // VERSION + 20
     CHECK(a.eof());
+}
+
+TEST_CASE("a new client gets every greeting line first, then the stream", "[tcp]") {
+    // Proves the greeting is asked for each client and all its lines (VERSION, then the
+    // conditions holding now, e.g. no data from the sensor) arrive before published lines.
+    TcpServerOptions o;
+    o.listen = "127.0.0.1:0";
+    std::atomic<int> asked{0};
+    ServerThread st(o, [&asked] {
+        ++asked;
+        return std::vector<std::string>{"{\"class\":\"VERSION\"}",
+                                        "{\"class\":\"ERROR\",\"message\":\"no data\"}"};
+    });
+    pt_test::LineClient a(st.server->port());
+    REQUIRE(st.wait_clients(1));
+    st.server->publish("{\"n\":1}");
+    std::string line;
+    REQUIRE(a.read_line(line));
+    CHECK(line == "{\"class\":\"VERSION\"}");
+    REQUIRE(a.read_line(line));
+    CHECK(line == "{\"class\":\"ERROR\",\"message\":\"no data\"}");
+    REQUIRE(a.read_line(line));
+    CHECK(line == "{\"n\":1}");
+    CHECK(asked == 1);
 }
 
 TEST_CASE("listening on a bad address fails with a clear message", "[tcp]") {

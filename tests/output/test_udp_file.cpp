@@ -5,11 +5,13 @@
 #include <sys/time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "persontrack/daemon/config.h"
 #include "persontrack/output/file_sink.h"
 #include "persontrack/output/udp_publisher.h"
 #include "support/paths.h"
@@ -141,4 +143,91 @@ TEST_CASE("the file sink appends lines and rotates by size", "[file]") {
 TEST_CASE("an unwritable file path is a clear error", "[file]") {
     CHECK_THROWS_WITH(output::FileSink({"/nonexistent-dir/x.jsonl", 0, 3}),
                       "/nonexistent-dir/x.jsonl: No such file or directory");
+}
+
+TEST_CASE("by default no UDP datagram exceeds 1472 bytes, however many tracks a frame has",
+          "[udp]") {
+    // 1472 = a 1500-byte Ethernet MTU less the IPv4 (20) and UDP (8) headers: a larger datagram
+    // is sent as IP fragments and lost whole when any fragment is. Proves the default of the
+    // publisher, of the daemon's config and of the shipped config/persontrack.yaml each keep a
+    // 40-track frame (about 8 KB as one line) within it, by splitting into parts.
+    UdpSink sink;
+    const std::string dest = "127.0.0.1:" + std::to_string(sink.port);
+    output::UdpPublisherOptions library;
+    library.destinations = {dest};
+    const auto from_config = [&](const daemon::DaemonConfig& c) {
+        return output::UdpPublisherOptions{{dest},
+                                           static_cast<size_t>(c.output.udp.max_datagram_bytes),
+                                           c.output.udp.multicast_ttl};
+    };
+    const std::string shipped = (pt_test::source_dir() / "config" / "persontrack.yaml").string();
+    struct Case {
+        const char* name;
+        output::UdpPublisherOptions options;
+    };
+    const Case cases[] = {
+        {"UdpPublisherOptions{}", library},
+        {"daemon config defaults", from_config(daemon::load_config(""))},
+        {"config/persontrack.yaml", from_config(daemon::load_config(shipped))},
+    };
+    for (const auto& c : cases) {
+        INFO(c.name);
+        output::UdpPublisher pub(c.options);
+        pub.send_frame(frame_with_tracks(40), 1797062400000000000ull, 3.1);
+        size_t largest = 0, tracks = 0;
+        int datagrams = 0;
+        std::string d;
+        while (datagrams < int(pub.counters().datagrams) && sink.recv(d)) {
+            largest = std::max(largest, d.size());
+            tracks += nlohmann::json::parse(d)["tracks"].size();
+            ++datagrams;
+        }
+        CHECK(datagrams > 1);  // the frame did need splitting
+        CHECK(tracks == 40);
+        CHECK(largest <= 1472);
+        CHECK(largest > 1000);  // parts are filled, not one track each
+    }
+}
+
+TEST_CASE("the file sink writes its header first in every file, also after rotation", "[file]") {
+    // Proves a reader of PATH or of any PATH.N learns the stream's VERSION from its first line,
+    // that a new header is written at once, and that a file holding only the header takes a
+    // line longer than max_bytes instead of rotating for ever.
+    const auto dir = pt_test::scratch_dir("file-header");
+    const auto path = (dir / "h.jsonl").string();
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const std::string v1 = R"({"class":"VERSION","n":1})", v2 = R"({"class":"VERSION","n":2})";
+    {
+        output::FileSink sink({path, 600, 3, v1});
+        for (int i = 0; i < 12; ++i)
+            REQUIRE(sink.write("{\"n\":" + std::to_string(i) + ",\"pad\":\"" +
+                               std::string(80, 'z') + "\"}"));
+        CHECK(sink.rotations() >= 2);
+        sink.set_header(v2);
+        sink.set_header(v2);                         // unchanged: nothing written
+        REQUIRE(sink.write(std::string(900, 'x')));  // alone past max_bytes
+        REQUIRE(sink.write("{\"n\":\"last\"}"));
+    }
+    auto lines = [](const std::string& p) {
+        std::ifstream in(p);
+        std::vector<std::string> out;
+        for (std::string l; std::getline(in, l);) out.push_back(l);
+        return out;
+    };
+    for (const auto& p : {path + ".3", path + ".2", path + ".1"}) {
+        INFO(p);
+        const auto l = lines(p);
+        REQUIRE(l.size() >= 2);
+        CHECK((l.front() == v1 || l.front() == v2));
+    }
+    const auto now = lines(path);
+    REQUIRE(now.size() == 2);
+    CHECK(now[0] == v2);
+    CHECK(now[1] == "{\"n\":\"last\"}");
+    CHECK(lines(path + ".2").back() == v2);  // the new header went to the open file at once
+    const auto alone = lines(path + ".1");
+    REQUIRE(alone.size() == 2);  // the long line: in a file of its own, no second rotation
+    CHECK(alone[0] == v2);
+    CHECK(alone[1] == std::string(900, 'x'));
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -37,6 +38,7 @@ struct SensorConfig {
     std::string bind = "0.0.0.0";  // "::" for IPv6 (dual stack)
     std::string multicast_group;   // join this group on both ports when set
     std::string source_filter;     // accept packets only from this address when set
+    bool reuse_port = false;       // share the UDP ports (SO_REUSEADDR); on with multicast_group
     int receive_buffer_bytes = 8388608;
     double no_data_timeout_s = 2.0;  // ERROR line when no lidar packet for this long
     double http_timeout_s = 5.0;     // metadata fetch
@@ -62,6 +64,7 @@ struct UdpConfig {
     std::vector<std::string> destinations;  // "host:port", unicast or multicast
     int max_datagram_bytes = 1472;          // one Ethernet frame of UDP payload
     int multicast_ttl = 1;
+    double version_interval_s = 10.0;  // VERSION datagram this often (and at start); 0: at start
 };
 
 struct FileConfig {
@@ -88,9 +91,15 @@ struct DaemonConfig {
         false;  // pipeline.frame_period_s given; else taken from the sensor mode
     OutputConfig output;
     LogConfig log;
-    std::string source = "<defaults>";  // file the config came from, for messages
-    std::string metadata_where;         // "FILE:LINE:COL" of sensor.metadata, for messages
+    std::string source = "<defaults>";         // file the config came from, for messages
+    std::string metadata_where;                // "FILE:LINE:COL" of sensor.metadata, for messages
+    std::map<std::string, std::string> given;  // key path -> value as written (file, then --set)
 };
+
+// Keys a SIGHUP cannot apply (sockets, metadata and threads are set up at start: sensor.*,
+// output.tcp.listen, output.tcp.send_buffer_bytes) whose value differs in `fresh`.
+std::vector<std::string> restart_keys_changed(const DaemonConfig& running,
+                                              const DaemonConfig& fresh);
 
 // One "--set key.path=value" override; value is parsed as YAML ("7601", "[a, b]", "true").
 struct Override {

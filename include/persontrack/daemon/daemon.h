@@ -39,6 +39,12 @@ struct DaemonSnapshot {
     bool replay_done = false;
 };
 
+// --check-config: loads the metadata the daemon would start with (a replay's X.json, else
+// sensor.metadata; a sensor.host is not contacted) and checks it as start() does. Returns what
+// was found ("FILE: PROD_LINE LIDAR_MODE PROFILE"); throws DaemonError with start()'s one-line
+// message and exit code (65 not usable metadata, 66 missing).
+std::string check_metadata(const DaemonConfig& config, const std::string& replay_path = "");
+
 class Daemon {
 public:
     Daemon(DaemonConfig config, DaemonOptions options);

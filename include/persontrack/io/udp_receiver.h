@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 namespace persontrack::io {
@@ -17,6 +18,14 @@ struct UdpReceiverOptions {
     std::string multicast_group;   // joined when set
     std::string source_filter;     // only datagrams from this address are handed on
     int receive_buffer_bytes = 8388608;
+    // SO_REUSEADDR: other sockets may bind the same port (multicast listeners side by side).
+    // Off, a port another socket holds is an error instead of two readers sharing the packets.
+    bool reuse_port = false;
+};
+
+// The port is held by another socket (and one of the two does not share it).
+struct UdpPortInUse : std::runtime_error {
+    using std::runtime_error::runtime_error;
 };
 
 struct UdpReceiverCounters {
@@ -30,7 +39,8 @@ using UdpHandler = std::function<void(const uint8_t*, size_t, uint64_t)>;
 
 class UdpReceiver {
 public:
-    // Opens and binds at once; throws std::runtime_error "udp BIND:PORT: reason".
+    // Opens and binds at once; throws std::runtime_error "udp BIND:PORT: reason" (UdpPortInUse
+    // when another socket holds the port).
     UdpReceiver(boost::asio::io_context& io, const UdpReceiverOptions& options, UdpHandler handler);
     ~UdpReceiver();
     UdpReceiver(const UdpReceiver&) = delete;

@@ -1,4 +1,4 @@
-// The track stream's TCP server: every client gets a greeting line, then each published line,
+// The track stream's TCP server: every client gets the greeting lines, then each published line,
 // through its own bounded queue, so a client that does not read never slows the others.
 #pragma once
 
@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace persontrack::output {
 
@@ -31,9 +32,10 @@ struct TcpServerCounters {
 class TcpServer {
 public:
     // Binds and listens at once; throws std::runtime_error "tcp listen HOST:PORT: reason".
-    // greeting() is called on the server's io thread for each new client (the VERSION line).
-    TcpServer(boost::asio::io_context& io, const TcpServerOptions& options,
-              std::function<std::string()> greeting);
+    // greeting() is called on the server's io thread for each new client: the lines it gets
+    // first (VERSION, then an ERROR line for each condition that holds now).
+    using Greeting = std::function<std::vector<std::string>()>;
+    TcpServer(boost::asio::io_context& io, const TcpServerOptions& options, Greeting greeting);
     ~TcpServer();
     TcpServer(const TcpServer&) = delete;
     TcpServer& operator=(const TcpServer&) = delete;
