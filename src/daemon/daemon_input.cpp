@@ -99,7 +99,7 @@ void Daemon::State::on_imu(const uint8_t* data, size_t size) {
 
 void Daemon::State::on_lidar(const uint8_t* data, size_t size, uint64_t rx_ns) {
     last_packet_ns = steady_ns();
-    note_packet(mode_check, batcher->format(), data, size);
+    ouster::note_packet(mode_check, batcher->format(), data, size);
     const bool tracing = spdlog::should_log(spdlog::level::trace);  // log.level: trace
     const ouster::BatcherCounters before =
         tracing ? batcher->counters() : ouster::BatcherCounters{};
@@ -158,7 +158,7 @@ void Daemon::State::on_lidar(const uint8_t* data, size_t size, uint64_t rx_ns) {
 // Same-size packets of another lidar mode: said once, such scans are not processed, and the
 // first scan that fits again resets background and tracks (they were built on wrong geometry).
 void Daemon::State::check_lidar_mode(const ouster::BatcherCounters& c) {
-    const ModeVerdict v = check_mode(mode_check, scratch, c, info);
+    const ouster::ModeVerdict v = ouster::check_mode(mode_check, scratch, c, info);
     if (!v.error.empty()) {
         log_limited(spdlog::level::err, "mode-mismatch",
                     v.error + "; metadata from " + metadata_from);

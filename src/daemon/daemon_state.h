@@ -17,12 +17,12 @@
 #include <thread>
 #include <vector>
 
-#include "mode_check.h"
 #include "persontrack/daemon/config.h"
 #include "persontrack/daemon/daemon.h"
 #include "persontrack/daemon/latest_queue.h"
 #include "persontrack/io/udp_receiver.h"
 #include "persontrack/ouster/lidar_scan.h"
+#include "persontrack/ouster/mode_check.h"
 #include "persontrack/ouster/scan_batcher.h"
 #include "persontrack/ouster/sensor_info.h"
 #include "persontrack/output/tcp_server.h"
@@ -70,7 +70,7 @@ struct Daemon::State {
     ouster::LidarScan scratch;
     uint64_t seen_wrong_size = 0, seen_init_changes = 0;
     bool mismatch_reported = false;
-    ModeCheck mode_check;  // lidar mode of the stream vs the metadata (mode_check.h)
+    ouster::ModeCheck mode_check;  // lidar mode of the stream vs the metadata (mode_check.h)
     ouster::BatcherCounters batcher_base;  // counts of batchers replaced (replay loops, restarts)
     std::thread refetch_thread;
     std::atomic<bool> refetching{false};

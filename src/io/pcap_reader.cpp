@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <vector>
 
 #include "persontrack/io/ipv4_reassembler.h"
@@ -19,6 +20,16 @@ uint32_t be32(const uint8_t* p) { return uint32_t(be16(p)) << 16 | be16(p + 2); 
 
 constexpr uint16_t kEtherIpv4 = 0x0800;
 
+// Classic pcap (24-byte file header, 16-byte record headers), in either byte order and timestamp
+// precision; pcapng and others have other block layouts.
+bool classic_pcap(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    uint8_t m[4] = {0, 0, 0, 0};
+    f.read(reinterpret_cast<char*>(m), 4);
+    const uint32_t magic = be32(m);
+    return magic == 0xa1b2c3d4 || magic == 0xd4c3b2a1 || magic == 0xa1b23c4d || magic == 0x4d3cb2a1;
+}
+
 }  // namespace
 
 struct PcapReader::State {
@@ -29,6 +40,7 @@ struct PcapReader::State {
     Ipv4Reassembler reassembler;
     std::vector<uint8_t> whole;  // a reassembled IP payload
     bool done = false;
+    bool classic = false;  // whole_bytes can be counted
 
     // Finds the IPv4 header in a link-layer frame; nullptr when it is not IPv4.
     const uint8_t* ip_start(const uint8_t* d, size_t n, size_t& left) const {
@@ -93,6 +105,8 @@ PcapReader::PcapReader(const std::string& path) : state_(std::make_unique<State>
         pcap_open_offline_with_tstamp_precision(path.c_str(), PCAP_TSTAMP_PRECISION_NANO, err);
     if (!state_->pcap) throw PcapError(path + ": not a readable pcap file (" + err + ")");
     state_->linktype = pcap_datalink(state_->pcap);
+    state_->classic = classic_pcap(path);
+    if (state_->classic) state_->counters.whole_bytes = 24;
 }
 
 PcapReader::~PcapReader() {
@@ -124,6 +138,7 @@ bool PcapReader::next(UdpDatagram& out) {
             return false;
         }
         ++c.frames;
+        if (s.classic) c.whole_bytes += 16 + hdr->caplen;
         if (hdr->caplen < hdr->len) {  // cut by the snapshot length: the payload is incomplete
             ++c.malformed;
             continue;

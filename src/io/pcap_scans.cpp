@@ -3,6 +3,8 @@
 
 #include <filesystem>
 
+#include "persontrack/ouster/mode_check.h"
+
 namespace persontrack::io {
 
 std::string metadata_path_for(const std::string& pcap, const std::string& meta) {
@@ -22,8 +24,15 @@ CaptureStats decode_capture(const std::string& path, const ouster::SensorInfo& i
     CaptureStats st;
     UdpDatagram d;
     ouster::LidarScan scan;
+    ouster::ModeCheck mode;
     bool go = true;
     auto deliver = [&](const ouster::LidarScan& s) {
+        const ouster::ModeVerdict v = ouster::check_mode(mode, s, batcher.counters(), info);
+        if (v.drop) {
+            st.mode_mismatch = v.reason;
+            go = false;
+            return;
+        }
         ++st.scans;
         if (cb.on_scan && !cb.on_scan(s)) go = false;
     };
@@ -45,12 +54,21 @@ CaptureStats decode_capture(const std::string& path, const ouster::SensorInfo& i
         }
         ++st.lidar_datagrams;
         if (cb.on_lidar_packet) cb.on_lidar_packet(d);
+        ouster::note_packet(mode, batcher.format(), d.payload.data(), d.payload.size());
         if (batcher.add(d.payload.data(), d.payload.size(), scan)) deliver(scan);
     }
     while (go && batcher.flush(scan)) deliver(scan);
     st.pcap = reader.counters();
     st.batcher = batcher.counters();
     return st;
+}
+
+std::string capture_mode_mismatch(const std::string& path, const ouster::SensorInfo& info,
+                                  int lidar_port, int imu_port) {
+    int scans = 0;
+    CaptureCallbacks cb;
+    cb.on_scan = [&](const ouster::LidarScan&) { return ++scans < ouster::kNarrowScans; };
+    return decode_capture(path, info, cb, lidar_port, imu_port).mode_mismatch;
 }
 
 }  // namespace persontrack::io

@@ -125,6 +125,79 @@ Rgb id_colour(int id) {
     return kPalette[(id % 8 + 8) % 8];
 }
 
+std::vector<PixelBox> place_labels(const std::vector<LabelSpot>& spots, int width, int height) {
+    std::vector<PixelBox> placed;
+    for (const LabelSpot& s : spots) {
+        const PixelBox& o = s.object;
+        auto at = [&](int col, int row) {
+            // Pulled inside the picture where it would stick out (a label wider than the
+            // picture keeps its left edge at 0).
+            col = std::max(0, std::min(col, width - s.w));
+            row = std::max(0, std::min(row, height - s.h));
+            return PixelBox{col, row, col + s.w - 1, row + s.h - 1};
+        };
+        std::vector<PixelBox> tries = {at(o.col1 + 4, o.row0), at(o.col0 - 4 - s.w, o.row0),
+                                       at(o.col0, o.row1 + 4), at(o.col0, o.row0 - 4 - s.h)};
+        for (int k = 1; k <= 8; ++k)  // then stepping away from the object, down and up
+            for (int sign : {1, -1}) {
+                const int row = o.row0 + sign * k * (s.h / 2 + 2);
+                tries.push_back(at(o.col1 + 4, row));
+                tries.push_back(at(o.col0 - 4 - s.w, row));
+            }
+        const PixelBox* best = &tries.front();
+        for (const PixelBox& t : tries) {
+            const bool free = std::none_of(placed.begin(), placed.end(),
+                                           [&](const PixelBox& p) { return p.overlaps(t); });
+            if (free) {
+                best = &t;
+                break;
+            }
+        }
+        placed.push_back(*best);
+    }
+    return placed;
+}
+
+std::vector<std::string> wrap_words(const std::string& text, int max_px,
+                                    const std::function<int(const std::string&)>& width) {
+    std::vector<std::string> lines;
+    std::string line;
+    size_t i = 0;
+    while (i < text.size()) {
+        const size_t end = std::min(text.find(' ', i), text.size());
+        const std::string word = text.substr(i, end - i);
+        i = end + 1;
+        const std::string longer = line.empty() ? word : line + " " + word;
+        if (!line.empty() && width(longer) > max_px) {
+            lines.push_back(line);
+            line = word;
+        } else {
+            line = longer;
+        }
+    }
+    if (!line.empty() || lines.empty()) lines.push_back(line);
+    return lines;
+}
+
+BevView fit_view(const std::vector<std::pair<double, double>>& points, double margin_m,
+                 double min_span_m, int pixels, const BevView& fallback) {
+    if (points.empty()) return fallback;
+    double x0 = points[0].first, x1 = x0, y0 = points[0].second, y1 = y0;
+    for (const auto& [x, y] : points) {
+        x0 = std::min(x0, x), x1 = std::max(x1, x);
+        y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+    // Grown to the minimum span about the centre, then the margin on every side.
+    const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
+    const double sx = std::max(x1 - x0, min_span_m - 2 * margin_m) + 2 * margin_m;
+    const double sy = std::max(y1 - y0, min_span_m - 2 * margin_m) + 2 * margin_m;
+    BevView v;
+    v.x_min = cx - 0.5 * sx, v.x_max = cx + 0.5 * sx;
+    v.y_min = cy - 0.5 * sy, v.y_max = cy + 0.5 * sy;
+    v.px_per_m = double(pixels) / std::max(sx, sy);
+    return v;
+}
+
 }  // namespace persontrack::sim
 
 #include "persontrack/sim/truth.h"

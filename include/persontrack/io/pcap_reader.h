@@ -23,7 +23,10 @@ struct PcapCounters {
     uint64_t non_udp = 0;             // records that are not UDP over IPv4
     uint64_t malformed = 0;           // truncated or inconsistent headers
     bool truncated_file = false;      // last record cut short
-    std::string error;                // libpcap's message when reading stopped early
+    // File offset where the last whole record ends (classic pcap; 0 for pcapng): with
+    // truncated_file, the byte at which the capture is cut.
+    uint64_t whole_bytes = 0;
+    std::string error;  // libpcap's message when reading stopped early
 };
 
 class PcapReader {

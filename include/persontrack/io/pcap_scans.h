@@ -21,6 +21,9 @@ struct CaptureStats {
     uint64_t imu_datagrams = 0;    // to the IMU port (or 48 bytes when both ports are the same)
     uint64_t other_datagrams = 0;  // any other port
     uint64_t scans = 0;            // scans handed to on_scan
+    // The daemon's lidar-mode check (ouster/mode_check.h): set when the packets fit the metadata's
+    // size but belong to another width; reading stops there and that scan is not handed on.
+    std::string mode_mismatch;
 };
 
 struct CaptureCallbacks {
@@ -38,5 +41,10 @@ std::string metadata_path_for(const std::string& pcap_path, const std::string& m
 CaptureStats decode_capture(const std::string& pcap_path, const ouster::SensorInfo& info,
                             const CaptureCallbacks& callbacks, int lidar_port = -1,
                             int imu_port = -1);
+
+// The mode check over the capture's first scans only (a few ms), for tools that stop at the
+// first scan: the mismatch message, or "" when the stream fits (or is too short to tell).
+std::string capture_mode_mismatch(const std::string& pcap_path, const ouster::SensorInfo& info,
+                                  int lidar_port = -1, int imu_port = -1);
 
 }  // namespace persontrack::io

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -60,5 +61,37 @@ void draw_truth(Canvas& canvas, const FrameTruth& truth);
 Rgb height_colour(double z, double z_lo, double z_hi);
 // A distinct colour per object id (truth boxes, labels).
 Rgb id_colour(int id);
+
+// A rectangle of pixels, corners inclusive.
+struct PixelBox {
+    int col0 = 0, row0 = 0, col1 = 0, row1 = 0;
+    bool overlaps(const PixelBox& o) const {
+        return col0 <= o.col1 && o.col0 <= col1 && row0 <= o.row1 && o.row0 <= row1;
+    }
+    bool inside(int width, int height) const {
+        return col0 >= 0 && row0 >= 0 && col1 < width && row1 < height;
+    }
+};
+
+// A text label of w x h pixels that belongs to the object drawn in `object`.
+struct LabelSpot {
+    PixelBox object;
+    int w = 0, h = 0;
+};
+
+// Where each label goes (same order): beside its object (right, left, below, above, then
+// further along), inside the width x height picture, overlapping no label placed before it; a
+// label that finds no free place gets its first place that fits the picture.
+std::vector<PixelBox> place_labels(const std::vector<LabelSpot>& spots, int width, int height);
+
+// Splits text at spaces into lines no wider than max_px as `width` measures them (a single
+// word wider than that gets a line of its own).
+std::vector<std::string> wrap_words(const std::string& text, int max_px,
+                                    const std::function<int(const std::string&)>& width);
+
+// The view that frames the given points (x, y pairs, sensor frame) with `margin_m` around them,
+// at least min_span_m a side, about `pixels` pixels on the longer side; `fallback` without points.
+BevView fit_view(const std::vector<std::pair<double, double>>& points, double margin_m,
+                 double min_span_m, int pixels, const BevView& fallback);
 
 }  // namespace persontrack::sim

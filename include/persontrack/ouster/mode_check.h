@@ -1,4 +1,4 @@
-// Internal: tells a stream in another lidar mode than the metadata's when the packet sizes
+// Tells a stream in another lidar mode than the metadata's when the packet sizes
 // still fit (same profile and channel count, e.g. 1024x10 packets under 2048x10 metadata).
 #pragma once
 
@@ -10,7 +10,7 @@
 #include "persontrack/ouster/scan_batcher.h"
 #include "persontrack/ouster/sensor_info.h"
 
-namespace persontrack::daemon {
+namespace persontrack::ouster {
 
 struct ModeCheck {
     int narrow_run = 0;             // scans in a row holding only the lower half of the columns
@@ -23,7 +23,8 @@ struct ModeCheck {
 
 struct ModeVerdict {
     bool drop = false;       // the scan's geometry is wrong: do not process it
-    std::string error;       // set once, when the mismatch is established
+    std::string reason;      // set once, when the mismatch is established: what is wrong
+    std::string error;       // the same with what the daemon then does (scans not processed)
     bool recovered = false;  // the stream fits the metadata again
 };
 
@@ -32,11 +33,11 @@ constexpr int kNarrowScans = 3;
 
 // Called for every lidar packet before the batcher: a packet of a wider mode, whose columns
 // lie past the metadata's width, would otherwise pass as "late" once a scan is complete.
-void note_packet(ModeCheck& st, const ouster::PacketFormat& pf, const uint8_t* packet, size_t size);
+void note_packet(ModeCheck& st, const PacketFormat& pf, const uint8_t* packet, size_t size);
 
 // Called for every scan the batcher emits, with its counters after that scan and the metadata
 // it was batched with.
-ModeVerdict check_mode(ModeCheck& st, const ouster::LidarScan& scan,
-                       const ouster::BatcherCounters& counters, const ouster::SensorInfo& info);
+ModeVerdict check_mode(ModeCheck& st, const LidarScan& scan, const BatcherCounters& counters,
+                       const SensorInfo& info);
 
-}  // namespace persontrack::daemon
+}  // namespace persontrack::ouster

@@ -1,13 +1,13 @@
 // Wrong-mode detection from what a scan holds: measurement ids past the metadata's width (the
 // stream is wider) or, scan after scan, nothing in the upper half of the columns (narrower).
-#include "mode_check.h"
+#include "persontrack/ouster/mode_check.h"
 
-namespace persontrack::daemon {
+namespace persontrack::ouster {
 
 namespace {
 
 // Highest column index with data (status bit 0), -1 if none.
-int last_valid_column(const ouster::LidarScan& s) {
+int last_valid_column(const LidarScan& s) {
     for (int c = s.w - 1; c >= 0; --c)
         if (static_cast<size_t>(c) < s.status.size() && (s.status[static_cast<size_t>(c)] & 1u))
             return c;
@@ -15,22 +15,21 @@ int last_valid_column(const ouster::LidarScan& s) {
 }
 
 // The metadata's column_window spans every column (else a narrow scan is the window's doing).
-bool full_window(const ouster::SensorInfo& info) {
+bool full_window(const SensorInfo& info) {
     const int w = info.columns_per_frame, c0 = info.column_window[0], c1 = info.column_window[1];
     return c0 < 0 || c1 < 0 || c0 >= w || c1 >= w || (c0 == 0 && (c1 == 0 || c1 == w - 1));
 }
 
 }  // namespace
 
-void note_packet(ModeCheck& st, const ouster::PacketFormat& pf, const uint8_t* packet,
-                 size_t size) {
+void note_packet(ModeCheck& st, const PacketFormat& pf, const uint8_t* packet, size_t size) {
     if (size != pf.lidar_packet_size || pf.columns_per_frame <= 0) return;
-    const uint8_t* col = ouster::nth_col(pf, 0, packet);
+    const uint8_t* col = nth_col(pf, 0, packet);
     if (col_measurement_id(pf, col) >= pf.columns_per_frame) ++st.wide_packets;
 }
 
-ModeVerdict check_mode(ModeCheck& st, const ouster::LidarScan& scan,
-                       const ouster::BatcherCounters& counters, const ouster::SensorInfo& info) {
+ModeVerdict check_mode(ModeCheck& st, const LidarScan& scan, const BatcherCounters& counters,
+                       const SensorInfo& info) {
     ModeVerdict v;
     const uint64_t new_bad_ids = counters.bad_measurement_id - st.seen_bad_ids;
     const uint64_t new_wide = st.wide_packets - st.seen_wide;
@@ -46,14 +45,15 @@ ModeVerdict check_mode(ModeCheck& st, const ouster::LidarScan& scan,
         const std::string meta =
             " of the metadata's " + std::to_string(scan.w) + " (metadata: " + info.lidar_mode + ")";
         const std::string then = "; scans are not processed until the stream fits the metadata";
-        v.error =
+        v.reason =
             wide ? "lidar mode mismatch: the sensor runs a wider mode: since the last scan " +
                        std::to_string(new_wide) + " packets and " + std::to_string(new_bad_ids) +
                        " columns had measurement ids past column " + std::to_string(scan.w - 1) +
-                       meta + then
+                       meta
                  : "lidar mode mismatch: the sensor runs a narrower mode: " +
                        std::to_string(kNarrowScans) + " scans in a row held only columns 0.." +
-                       std::to_string(last) + meta + then;
+                       std::to_string(last) + meta;
+        v.error = v.reason + then;
     } else if (st.mismatched && !wide && !narrow && last >= 0) {
         st.mismatched = false;
         v.recovered = true;
@@ -63,4 +63,4 @@ ModeVerdict check_mode(ModeCheck& st, const ouster::LidarScan& scan,
     return v;
 }
 
-}  // namespace persontrack::daemon
+}  // namespace persontrack::ouster
