@@ -125,7 +125,9 @@ Rgb id_colour(int id) {
     return kPalette[(id % 8 + 8) % 8];
 }
 
-std::vector<PixelBox> place_labels(const std::vector<LabelSpot>& spots, int width, int height) {
+std::vector<LabelPlace> place_labels(const std::vector<LabelSpot>& spots, int width, int height,
+                                     const std::vector<PixelBox>& keep_clear) {
+    std::vector<LabelPlace> out;
     std::vector<PixelBox> placed;
     for (const LabelSpot& s : spots) {
         const PixelBox& o = s.object;
@@ -144,18 +146,23 @@ std::vector<PixelBox> place_labels(const std::vector<LabelSpot>& spots, int widt
                 tries.push_back(at(o.col1 + 4, row));
                 tries.push_back(at(o.col0 - 4 - s.w, row));
             }
-        const PixelBox* best = &tries.front();
+        auto clear_of = [&](const std::vector<PixelBox>& boxes, const PixelBox& t) {
+            return std::none_of(boxes.begin(), boxes.end(),
+                                [&](const PixelBox& p) { return p.overlaps(t); });
+        };
+        const PixelBox *free = nullptr, *best = nullptr;
         for (const PixelBox& t : tries) {
-            const bool free = std::none_of(placed.begin(), placed.end(),
-                                           [&](const PixelBox& p) { return p.overlaps(t); });
-            if (free) {
+            if (!clear_of(placed, t)) continue;
+            if (!free) free = &t;
+            if (clear_of(keep_clear, t)) {
                 best = &t;
                 break;
             }
         }
-        placed.push_back(*best);
+        out.push_back({best ? *best : free ? *free : tries.front(), free != nullptr});
+        if (free) placed.push_back(out.back().box);
     }
-    return placed;
+    return out;
 }
 
 std::vector<std::string> wrap_words(const std::string& text, int max_px,

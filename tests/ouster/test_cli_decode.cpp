@@ -156,8 +156,9 @@ TEST_CASE("persontrack decode commands: clear errors and exit codes") {
     CHECK(r.rc == kExitDataErr);
     CHECK_THAT(r.out, Catch::Contains("empty file"));
 
+    // A frame the capture does not hold is a usage error (fix the argument), in every tool.
     r = run("dump " + sample("OS-1-32-G_v2.1.1_1024x10.pcap") + " --frame 5", true);
-    CHECK(r.rc == kExitDataErr);
+    CHECK(r.rc == kExitUsage);
     CHECK_THAT(r.out, Catch::Contains("no frame_id 5 (frames 638..638)"));
 
     r = run("dump " + sample("OS-1-32-G_v2.1.1_1024x10.pcap") + " --format xml", true);

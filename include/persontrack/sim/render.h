@@ -80,9 +80,15 @@ struct LabelSpot {
 };
 
 // Where each label goes (same order): beside its object (right, left, below, above, then
-// further along), inside the width x height picture, overlapping no label placed before it; a
-// label that finds no free place gets its first place that fits the picture.
-std::vector<PixelBox> place_labels(const std::vector<LabelSpot>& spots, int width, int height);
+// further along), inside the width x height picture, overlapping no label placed before it and,
+// where it can, none of the `keep_clear` boxes (e.g. the persons, so text never hides them); a
+// label that finds no free place gets its first place that fits the picture and free = false.
+struct LabelPlace {
+    PixelBox box;
+    bool free = true;  // overlaps no label placed before it
+};
+std::vector<LabelPlace> place_labels(const std::vector<LabelSpot>& spots, int width, int height,
+                                     const std::vector<PixelBox>& keep_clear = {});
 
 // Splits text at spaces into lines no wider than max_px as `width` measures them (a single
 // word wider than that gets a line of its own).

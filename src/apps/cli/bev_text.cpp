@@ -86,4 +86,13 @@ int TextPainter::draw(sim::Canvas& canvas, int col, int row, const std::string& 
     return pen - col;
 }
 
+int TextPainter::width(const std::string& text) const {
+    if (!ok()) return int(text.size()) * pixel_height_ * 6 / 10;
+    int pen = 0;
+    for (unsigned char ch : text)
+        if (FT_Load_Char(face_->face, ch, FT_LOAD_DEFAULT) == 0)
+            pen += int(face_->face->glyph->advance.x >> 6);
+    return pen;
+}
+
 }  // namespace persontrack::cli

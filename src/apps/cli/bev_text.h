@@ -20,6 +20,8 @@ public:
     const std::string& error() const;  // why not, one line
     // Draws `text` with its baseline's left end at pixel (col, row); returns the advance width.
     int draw(sim::Canvas& canvas, int col, int row, const std::string& text, sim::Rgb c) const;
+    // The advance width draw() would return, without drawing (an estimate without a font).
+    int width(const std::string& text) const;
     int line_height() const { return pixel_height_ + 3; }
 
 private:

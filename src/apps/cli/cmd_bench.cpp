@@ -10,7 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "capture_input.h"
 #include "commands.h"
+#include "input_error.h"
 #include "persontrack/exit_codes.h"
 #include "persontrack/io/pcap_reader.h"
 #include "persontrack/io/pcap_scans.h"
@@ -81,13 +83,8 @@ int feed_scenario(const BenchCliOptions& c, float& period, const ScanSink& each)
 }
 
 int feed_pcap(const BenchCliOptions& c, float& period, const ScanSink& each) {
-    const std::string meta = io::metadata_path_for(c.input, c.meta);
-    if (meta.empty()) {
-        std::cerr << "persontrack bench: " << c.input
-                  << ": no metadata (give --meta or put X.json beside X.pcap)\n";
-        return kExitNoInput;
-    }
-    const ouster::SensorInfo info = ouster::load_metadata(meta);
+    const CaptureInput in = open_capture(c.input, c.meta);
+    const ouster::SensorInfo& info = in.info;
     period = 1.f / float(std::max(info.frames_per_second, 1));
     const ouster::XYZLut lut = ouster::make_xyz_lut(info);
     // Packets are read into memory first so the decode time excludes file reading.
@@ -108,43 +105,33 @@ int feed_pcap(const BenchCliOptions& c, float& period, const ScanSink& each) {
         t0 = Clock::now();
         return more && (c.frames < 0 || emitted < c.frames);
     };
-    for (const auto& p : packets)
-        if (batcher.add(p.data(), p.size(), scan) && !emit()) return kExitOk;
-    if (batcher.flush(scan)) emit();
+    bool more = true;
+    for (size_t i = 0; more && i < packets.size(); ++i)
+        if (batcher.add(packets[i].data(), packets[i].size(), scan)) more = emit();
+    if (more && batcher.flush(scan)) emit();
+    io::CaptureStats st;  // judged as every tool judges its decoding
+    st.pcap = reader.counters();
+    st.batcher = batcher.counters();
+    st.lidar_datagrams = packets.size();
+    st.scans = uint64_t(emitted);
+    judge_decoding("bench", in, st);
     return kExitOk;
 }
 
-int run_bench(const BenchCliOptions& c) {
-    if (!std::filesystem::exists(c.input)) {
-        std::cerr << "persontrack bench: " << c.input << ": no such file\n";
-        return kExitNoInput;
-    }
-    perception::PipelineParams params;
-    try {
-        params = perception::preset_params(c.preset);
-    } catch (const std::exception& e) {
-        std::cerr << "persontrack bench: --preset: " << e.what() << "\n";
-        return kExitUsage;
-    }
-    const std::string ext = std::filesystem::path(c.input).extension().string();
-    const bool scenario = ext == ".yaml" || ext == ".yml";
-
-    std::unique_ptr<perception::Pipeline> pipe;
+// Every stage's timings over the run; steady state only (model ready, no calibration work).
+struct BenchStats {
     Series decode, voxelize, background, segmentation, classification, tracking, total, base;
     double creation_ms = 0, calibration_ms = 0, wall_ms = 0;
     int frames = 0, w = 0, h = 0;
-    auto each = [&](const perception::ScanPoints& s, double decode_ms) {
-        if (!pipe) pipe = std::make_unique<perception::Pipeline>(params);
-        w = s.w;
-        h = s.h;
-        const perception::FrameResult r = pipe->process(s);
+
+    void add(const perception::FrameResult& r, double decode_ms) {
         ++frames;
         wall_ms += decode_ms + r.timings.total;
         if (frames == 1)
             creation_ms = r.timings.background_build;
         else if (r.timings.background_build > 0)
             calibration_ms += r.timings.background_build;
-        else if (r.background_ready) {  // steady state only
+        else if (r.background_ready) {
             decode.v.push_back(decode_ms);
             voxelize.v.push_back(r.timings.voxelize);
             background.v.push_back(r.timings.background);
@@ -153,87 +140,114 @@ int run_bench(const BenchCliOptions& c) {
             tracking.v.push_back(r.timings.tracking);
             total.v.push_back(r.timings.total);
         }
+    }
+    double fps() const { return wall_ms > 0 ? 1000.0 * frames / wall_ms : 0; }
+    double ratio() const { return total.median() > 0 ? base.median() / total.median() : 0; }
+};
+
+// The input's scans through the pipeline (and the PCL baseline with --baseline).
+BenchStats measure(const BenchCliOptions& c, perception::PipelineParams params, bool scenario) {
+    BenchStats b;
+    std::unique_ptr<perception::Pipeline> pipe;
+    float period = 0.1f;
+    // The frame period must be known before the first scan; both feeders set it first.
+    auto each = [&](const perception::ScanPoints& s, double decode_ms) {
+        if (!pipe) {
+            params.frame_period_s = period;
+            pipe = std::make_unique<perception::Pipeline>(params);
+        }
+        b.w = s.w;
+        b.h = s.h;
+        b.add(pipe->process(s), decode_ms);
         if (c.baseline) {
             const auto t0 = Clock::now();
             perception::run_pcl_baseline(s);
-            base.v.push_back(ms_since(t0));
+            b.base.v.push_back(ms_since(t0));
         }
         return true;
     };
-    float period = 0.1f;
-    int rc = kExitOk;
-    try {
-        // The frame period must be known before the first scan; both feeders set it first.
-        auto each_with_period = [&](const perception::ScanPoints& s, double ms) {
-            if (!pipe) params.frame_period_s = period;
-            return each(s, ms);
-        };
-        rc = scenario ? feed_scenario(c, period, each_with_period)
-                      : feed_pcap(c, period, each_with_period);
-    } catch (const sim::ScenarioError& e) {
-        std::cerr << "persontrack bench: " << e.what() << "\n";
-        return kExitDataErr;
-    } catch (const ouster::MetadataError& e) {
-        std::cerr << "persontrack bench: " << e.what() << "\n";
-        return kExitDataErr;
-    } catch (const io::PcapError& e) {
-        std::cerr << "persontrack bench: " << e.what() << "\n";
-        return kExitDataErr;
+    if (scenario)
+        feed_scenario(c, period, each);
+    else
+        feed_pcap(c, period, each);
+    return b;
+}
+
+struct Row {
+    const char* name;
+    const Series* s;
+};
+
+std::vector<Row> stage_rows(const BenchStats& b) {
+    return {{"decode", &b.decode},
+            {"voxelize", &b.voxelize},
+            {"background", &b.background},
+            {"segmentation", &b.segmentation},
+            {"classification", &b.classification},
+            {"tracking", &b.tracking}};
+}
+
+void print_json(const BenchCliOptions& c, const BenchStats& b) {
+    nlohmann::json j;
+    j["input"] = c.input;
+    j["preset"] = c.preset;
+    j["frames"] = b.frames;
+    j["steady_frames"] = b.total.v.size();
+    j["width"] = b.w;
+    j["height"] = b.h;
+    j["median_ms"] = b.total.median();
+    j["p99_ms"] = b.total.p99();
+    j["background_ms"] = b.creation_ms;
+    j["calibration_ms"] = b.calibration_ms;
+    j["fps"] = b.fps();
+    for (const auto& r : stage_rows(b))
+        j["stages"][r.name] = {{"median_ms", r.s->median()}, {"p99_ms", r.s->p99()}};
+    if (c.baseline) {
+        j["baseline_median_ms"] = b.base.median();
+        j["baseline_p99_ms"] = b.base.p99();
+        j["ratio"] = b.ratio();
     }
-    if (rc != kExitOk) return rc;
-    if (frames == 0) {
-        std::cerr << "persontrack bench: " << c.input << ": no complete scan\n";
-        return kExitDataErr;
-    }
-    const double fps = wall_ms > 0 ? 1000.0 * frames / wall_ms : 0;
-    const double ratio = total.median() > 0 ? base.median() / total.median() : 0;
-    struct Row {
-        const char* name;
-        const Series* s;
-    };
-    const Row rows[] = {{"decode", &decode},
-                        {"voxelize", &voxelize},
-                        {"background", &background},
-                        {"segmentation", &segmentation},
-                        {"classification", &classification},
-                        {"tracking", &tracking}};
-    if (c.json) {
-        nlohmann::json j;
-        j["input"] = c.input;
-        j["preset"] = c.preset;
-        j["frames"] = frames;
-        j["steady_frames"] = total.v.size();
-        j["width"] = w;
-        j["height"] = h;
-        j["median_ms"] = total.median();
-        j["p99_ms"] = total.p99();
-        j["background_ms"] = creation_ms;
-        j["calibration_ms"] = calibration_ms;
-        j["fps"] = fps;
-        for (const auto& r : rows)
-            j["stages"][r.name] = {{"median_ms", r.s->median()}, {"p99_ms", r.s->p99()}};
-        if (c.baseline) {
-            j["baseline_median_ms"] = base.median();
-            j["baseline_p99_ms"] = base.p99();
-            j["ratio"] = ratio;
-        }
-        std::cout << j.dump() << "\n";
-        return kExitOk;
-    }
-    std::printf("bench %s: %d frames (%zu steady), %dx%d, preset %s\n", c.input.c_str(), frames,
-                total.v.size(), h, w, c.preset.c_str());
+    std::cout << j.dump() << "\n";
+}
+
+void print_table(const BenchCliOptions& c, const BenchStats& b) {
+    std::printf("bench %s: %d frames (%zu steady), %dx%d, preset %s\n", c.input.c_str(), b.frames,
+                b.total.v.size(), b.h, b.w, c.preset.c_str());
     std::printf("  %-16s %10s %10s\n", "stage", "median_ms", "p99_ms");
-    for (const auto& r : rows)
+    for (const auto& r : stage_rows(b))
         std::printf("  %-16s %10.3f %10.3f\n", r.name, r.s->median(), r.s->p99());
-    std::printf("  %-16s %10.3f %10.3f\n", "pipeline", total.median(), total.p99());
-    std::printf("  background creation %.2f ms (first scan), calibration %.2f ms\n", creation_ms,
-                calibration_ms);
-    std::printf("  %.1f frames/s over the whole input (decode + pipeline)\n", fps);
+    std::printf("  %-16s %10.3f %10.3f\n", "pipeline", b.total.median(), b.total.p99());
+    std::printf("  background creation %.2f ms (first scan), calibration %.2f ms\n", b.creation_ms,
+                b.calibration_ms);
+    std::printf("  %.1f frames/s over the whole input (decode + pipeline)\n", b.fps());
     if (c.baseline)
         std::printf(
             "  PCL baseline (VoxelGrid 0.1 m + EuclideanClusterExtraction 0.2 m): median "
             "%.2f ms, p99 %.2f ms; ratio baseline/ours %.1fx\n",
-            base.median(), base.p99(), ratio);
+            b.base.median(), b.base.p99(), b.ratio());
+}
+
+int run_bench(const BenchCliOptions& c) {
+    perception::PipelineParams params;
+    try {
+        params = perception::preset_params(c.preset);
+    } catch (const std::exception& e) {
+        return report("bench", CliError(Problem::BadArgument, "--preset", e.what()));
+    }
+    const std::string ext = std::filesystem::path(c.input).extension().string();
+    const bool scenario = ext == ".yaml" || ext == ".yml";
+    BenchStats b;
+    try {
+        if (!std::filesystem::exists(c.input)) throw CliError(Problem::MissingInput, c.input);
+        b = measure(c, params, scenario);
+        if (b.frames == 0) throw CliError(Problem::NoScan, c.input);
+    } catch (const std::exception&) {
+        return report_current("bench", std::current_exception(), c.input);
+    }
+    if (c.json)
+        print_json(c, b);
+    else
+        print_table(c, b);
     return kExitOk;
 }
 
@@ -246,7 +260,8 @@ void add_bench(CLI::App& app, int& exit_code) {
     cmd->add_option("--meta", c->meta, "Sensor metadata JSON (default: X.json beside X.pcap)");
     cmd->add_option("--preset", c->preset, "Pipeline preset: default or paper")
         ->default_str("default");
-    cmd->add_option("--frames", c->frames, "Only the first N frames");
+    cmd->add_option("--frames", c->frames, "Only the first N frames")
+        ->check(CLI::NonNegativeNumber);
     cmd->add_flag("--baseline", c->baseline, "Also time the PCL baseline on the same full scans");
     cmd->add_flag("--json", c->json, "Print one JSON object instead of the table");
     cmd->callback([c, &exit_code]() { exit_code = run_bench(*c); });

@@ -1,10 +1,10 @@
 // `persontrack dump`: one scan's pixels with their x,y,z as CSV or PCD.
 #include <cstdio>
-#include <filesystem>
-#include <iostream>
 #include <optional>
 
+#include "capture_input.h"
 #include "commands.h"
+#include "input_error.h"
 #include "persontrack/exit_codes.h"
 #include "persontrack/io/pcap_scans.h"
 #include "persontrack/ouster/metadata.h"
@@ -22,7 +22,7 @@ struct DumpOptions {
 
 void write_pcd_header(std::FILE* f, int w, int h) {
     std::fprintf(f,
-                 "# .PCD v0.7 - persontrack dump (sensor frame, metres)\n"
+                 "# .PCD v0.7 - persontrack dump (sensor frame, metres; no return: x y z nan)\n"
                  "VERSION 0.7\n"
                  "FIELDS x y z range_mm reflectivity signal near_ir row col\n"
                  "SIZE 4 4 4 4 1 2 2 2 2\n"
@@ -32,13 +32,24 @@ void write_pcd_header(std::FILE* f, int w, int h) {
                  w, h, w * h);
 }
 
+// An organized PCD keeps every pixel; one without a return is x y z NaN, as PCL writes them
+// (is_dense false), so PCL's filters skip it instead of taking it for a point at the sensor.
+void write_pcd_point(std::FILE* f, const ouster::LidarScan& s, const double* p, size_t i, int r,
+                     int c) {
+    if (s.range[i] == 0)
+        std::fprintf(f, "nan nan nan");
+    else
+        std::fprintf(f, "%.6f %.6f %.6f", p[0], p[1], p[2]);
+    std::fprintf(f, " %u %u %u %u %d %d\n", s.range[i], unsigned(s.reflectivity[i]),
+                 unsigned(s.signal[i]), unsigned(s.near_ir[i]), r, c);
+}
+
 void write_scan(std::FILE* f, const ouster::LidarScan& s, const std::vector<double>& xyz,
                 const ouster::SensorInfo& info, bool destagger, bool pcd) {
     if (pcd)
         write_pcd_header(f, s.w, s.h);
     else
         std::fprintf(f, "row,col,range_mm,reflectivity,signal,near_ir,x,y,z\n");
-    const char* fmt = pcd ? "%.6f %.6f %.6f %u %u %u %u %d %d\n" : nullptr;
     for (int r = 0; r < s.h; ++r) {
         const int shift = ((info.pixel_shift_by_row[r] % s.w) + s.w) % s.w;
         for (int c = 0; c < s.w; ++c) {
@@ -46,9 +57,7 @@ void write_scan(std::FILE* f, const ouster::LidarScan& s, const std::vector<doub
             const int src = destagger ? (c - shift + s.w) % s.w : c;
             const size_t i = size_t(r) * s.w + src;
             if (pcd)
-                std::fprintf(f, fmt, xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], s.range[i],
-                             unsigned(s.reflectivity[i]), unsigned(s.signal[i]),
-                             unsigned(s.near_ir[i]), r, c);
+                write_pcd_point(f, s, &xyz[3 * i], i, r, c);
             else
                 std::fprintf(f, "%d,%d,%u,%u,%u,%u,%.6f,%.6f,%.6f\n", r, c, s.range[i],
                              unsigned(s.reflectivity[i]), unsigned(s.signal[i]),
@@ -57,81 +66,52 @@ void write_scan(std::FILE* f, const ouster::LidarScan& s, const std::vector<doub
     }
 }
 
-int run_dump(const DumpOptions& o) {
-    if (o.format != "csv" && o.format != "pcd") {
-        std::cerr << "persontrack dump: --format " << o.format << ": expected csv or pcd\n";
-        return kExitUsage;
-    }
-    const std::string meta = io::metadata_path_for(o.pcap, o.meta);
-    if (meta.empty()) {
-        std::cerr << "persontrack dump: " << o.pcap << ": no --meta given and no .json beside it\n";
-        return kExitUsage;
-    }
-    if (!std::filesystem::exists(o.pcap)) {
-        std::cerr << "persontrack dump: " << o.pcap << ": no such file\n";
-        return kExitNoInput;
-    }
-    ouster::SensorInfo info;
-    try {
-        info = ouster::load_metadata(meta);
-    } catch (const ouster::MetadataError& e) {
-        std::cerr << "persontrack dump: " << e.what() << "\n";
-        return std::filesystem::exists(meta) ? kExitDataErr : kExitNoInput;
-    }
+// The chosen scan (--frame, else the first); throws CliError when there is none.
+ouster::LidarScan find_scan(const CaptureInput& in, const std::optional<int>& frame) {
     std::optional<ouster::LidarScan> chosen;
     int first = -1, last = -1;
     io::CaptureCallbacks cb;
     cb.on_scan = [&](const ouster::LidarScan& s) {
         if (first < 0) first = s.frame_id;
         last = s.frame_id;
-        if (!o.frame || s.frame_id == *o.frame) {
+        if (!frame || s.frame_id == *frame) {
             chosen = s;
             return false;
         }
         return true;
     };
-    io::CaptureStats st;
-    try {
-        st = io::decode_capture(o.pcap, info, cb, o.lidar_port);
-    } catch (const io::PcapError& e) {
-        std::cerr << "persontrack dump: " << e.what() << "\n";
-        return kExitDataErr;
-    }
-    const ouster::PacketFormat pf = ouster::make_packet_format(info);
-    const std::string mismatch = ouster::size_mismatch_message(st.batcher, pf);
-    if (!mismatch.empty()) std::cerr << "persontrack dump: " << o.pcap << ": " << mismatch << "\n";
-    if (!chosen) {
-        if (first < 0)
-            std::cerr << "persontrack dump: " << o.pcap
-                      << ": no complete lidar scan in the capture\n";
-        else
-            std::cerr << "persontrack dump: " << o.pcap << ": no frame_id " << *o.frame
-                      << " (frames " << first << ".." << last << ")\n";
-        return kExitDataErr;
-    }
-    std::vector<double> xyz;
-    ouster::cartesian(*chosen, ouster::make_xyz_lut(info), xyz);
+    const io::CaptureStats st = io::decode_capture(in.pcap, in.info, cb, in.lidar_port);
+    judge_decoding("dump", in, st);
+    if (!chosen)
+        throw CliError(Problem::FrameNotFound, in.pcap,
+                       "no frame_id " + std::to_string(*frame) + " (frames " +
+                           std::to_string(first) + ".." + std::to_string(last) + ")");
+    return std::move(*chosen);
+}
 
+void write_out(const DumpOptions& o, const ouster::LidarScan& scan,
+               const ouster::SensorInfo& info) {
+    std::vector<double> xyz;
+    ouster::cartesian(scan, ouster::make_xyz_lut(info), xyz);
     std::FILE* f = stdout;
     if (o.out != "-") {
         f = std::fopen(o.out.c_str(), "w");
-        if (!f) {
-            std::cerr << "persontrack dump: " << o.out << ": cannot open for writing\n";
-            return kExitCantCreat;
-        }
+        if (!f) throw CliError(Problem::CannotCreate, o.out);
     }
-    write_scan(f, *chosen, xyz, info, o.destagger, o.format == "pcd");
+    write_scan(f, scan, xyz, info, o.destagger, o.format == "pcd");
     const bool ok = std::fflush(f) == 0 && !std::ferror(f);
     if (f != stdout) std::fclose(f);
-    if (!ok) {
-        std::cerr << "persontrack dump: " << o.out << ": write failed\n";
-        return kExitIoErr;
+    if (!ok) throw CliError(Problem::WriteFailed, o.out);
+}
+
+int run_dump(const DumpOptions& o) {
+    try {
+        const CaptureInput in = open_capture(o.pcap, o.meta, o.lidar_port);
+        write_out(o, find_scan(in, o.frame), in.info);
+        return kExitOk;
+    } catch (const std::exception&) {
+        return report_current("dump", std::current_exception(), o.pcap);
     }
-    if (st.pcap.truncated_file) {
-        std::cerr << "persontrack dump: " << o.pcap << ": truncated (" << st.pcap.error << ")\n";
-        return kExitDataErr;
-    }
-    return kExitOk;
 }
 
 }  // namespace
@@ -142,13 +122,16 @@ void add_dump(CLI::App& app, int& exit_code) {
         "dump", "Print one scan as rows row,col,range_mm,reflectivity,signal,near_ir,x,y,z");
     sub->add_option("pcap", o->pcap, "Capture (.pcap)")->required();
     sub->add_option("--meta", o->meta, "Sensor metadata JSON (default: the .json beside the pcap)");
-    sub->add_option("--frame", o->frame, "The sensor frame_id to dump (default: the first scan)");
+    sub->add_option("--frame", o->frame, "The sensor frame_id to dump (default: the first scan)")
+        ->check(CLI::Range(0, 65535));
     sub->add_flag("--destagger", o->destagger,
                   "Align columns in azimuth (pixel_shift_by_row); default: as measured");
-    sub->add_option("--format", o->format, "csv or pcd (ASCII, organized)")
+    sub->add_option("--format", o->format,
+                    "csv or pcd (ASCII, organized: every pixel, x y z nan where no return)")
         ->check(CLI::IsMember({"csv", "pcd"}));
     sub->add_option("--out", o->out, "Output file (default: stdout)");
-    sub->add_option("--lidar-port", o->lidar_port, "Lidar UDP port (default: from the metadata)");
+    sub->add_option("--lidar-port", o->lidar_port, "Lidar UDP port (default: from the metadata)")
+        ->check(CLI::Range(1, 65535));
     sub->callback([o, &exit_code] { exit_code = run_dump(*o); });
 }
 

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "input_error.h"
 #include "persontrack/eval/metrics.h"
 #include "persontrack/exit_codes.h"
 
@@ -18,6 +19,29 @@ struct EvalOptions {
     std::string events;
 };
 
+// A scorer must never report perfect results for missing input: a tracks file must hold TRACKS
+// lines, and some of them must be frames of the truth.
+void check_inputs(const EvalOptions& o, const std::vector<eval::TruthFrame>& truth,
+                  const std::vector<eval::TrackFrame>& tracks, const eval::Metrics& m) {
+    if (truth.empty()) throw CliError(Problem::BadInput, o.truth, "no truth frames");
+    if (tracks.empty()) throw CliError(Problem::NoTracks, o.tracks);
+    if (m.processed_frames == 0)
+        throw CliError(Problem::BadInput, o.tracks,
+                       std::to_string(tracks.size()) + " TRACKS lines (frame_id " +
+                           std::to_string(tracks.front().frame_id) + ".." +
+                           std::to_string(tracks.back().frame_id) +
+                           "), none for a frame of the truth (frame_id " +
+                           std::to_string(truth.front().frame_id) + ".." +
+                           std::to_string(truth.back().frame_id) + "): a run of another capture?");
+}
+
+void write_events(const std::string& path, const eval::Metrics& m) {
+    std::ofstream f(path, std::ios::binary | std::ios::trunc);
+    if (!f) throw CliError(Problem::CannotCreate, path);
+    f << eval::events_jsonl(m);
+    if (!f.flush()) throw CliError(Problem::WriteFailed, path);
+}
+
 int run_eval(const EvalOptions& o) {
     try {
         eval::ScoreParams p = o.params;
@@ -25,27 +49,13 @@ int run_eval(const EvalOptions& o) {
         p.record_events = !o.events.empty();
         const auto truth = eval::read_truth(o.truth);
         const auto tracks = eval::read_tracks(o.tracks);
-        if (truth.empty()) {
-            std::cerr << "persontrack eval: " << o.truth << ": no truth frames\n";
-            return kExitDataErr;
-        }
         const eval::Metrics m = eval::score(truth, tracks, p);
-        if (!o.events.empty()) {
-            std::ofstream f(o.events, std::ios::binary | std::ios::trunc);
-            f << eval::events_jsonl(m);
-            if (!f.flush()) {
-                std::cerr << "persontrack eval: " << o.events << ": cannot write\n";
-                return kExitCantCreat;
-            }
-        }
+        check_inputs(o, truth, tracks, m);
+        if (!o.events.empty()) write_events(o.events, m);
         std::cout << (o.json ? eval::metrics_json(m) + "\n" : eval::metrics_text(m));
         return kExitOk;
-    } catch (const eval::NoInputError& e) {
-        std::cerr << "persontrack eval: " << e.what() << "\n";
-        return kExitNoInput;
-    } catch (const eval::InputError& e) {
-        std::cerr << "persontrack eval: " << e.what() << "\n";
-        return kExitDataErr;
+    } catch (const std::exception&) {
+        return report_current("eval", std::current_exception(), o.tracks);
     }
 }
 

@@ -5,7 +5,9 @@
 #include <map>
 #include <optional>
 
+#include "capture_input.h"
 #include "commands.h"
+#include "input_error.h"
 #include "persontrack/exit_codes.h"
 #include "persontrack/io/pcap_scans.h"
 #include "persontrack/ouster/metadata.h"
@@ -35,53 +37,39 @@ std::string guess_stream(size_t size) {
     return out.empty() ? "not an Ouster packet size" : out;
 }
 
-int run_info(const InfoOptions& o) {
-    if (!std::filesystem::exists(o.pcap)) {
-        std::cerr << "persontrack info: " << o.pcap << ": no such file\n";
-        return kExitNoInput;
-    }
-    // Pass 1: every datagram, by destination port and size.
+// Pass 1: every datagram, by destination port and size.
+struct Datagrams {
     std::map<int, std::map<size_t, ull>> ports;
-    io::PcapCounters pc;
+    io::PcapCounters pcap;
     std::string link;
-    uint64_t first_ns = 0, last_ns = 0, datagrams = 0;
-    try {
-        io::PcapReader reader(o.pcap);
-        link = reader.link_type();
-        io::UdpDatagram d;
-        while (reader.next(d)) {
-            if (datagrams++ == 0) first_ns = d.timestamp_ns;
-            last_ns = d.timestamp_ns;
-            ++ports[d.dst_port][d.payload.size()];
-        }
-        pc = reader.counters();
-    } catch (const io::PcapError& e) {
-        std::cerr << "persontrack info: " << e.what() << "\n";
-        return kExitDataErr;
+    uint64_t first_ns = 0, last_ns = 0, count = 0;
+};
+
+Datagrams read_datagrams(const std::string& pcap) {
+    Datagrams out;
+    io::PcapReader reader(pcap);
+    out.link = reader.link_type();
+    io::UdpDatagram d;
+    while (reader.next(d)) {
+        if (out.count++ == 0) out.first_ns = d.timestamp_ns;
+        out.last_ns = d.timestamp_ns;
+        ++out.ports[d.dst_port][d.payload.size()];
     }
-    std::printf("file: %s (%llu bytes), link type %s, %llu records, %.3f s\n", o.pcap.c_str(),
-                ull(std::filesystem::file_size(o.pcap)), link.c_str(), ull(pc.frames),
-                datagrams ? double(last_ns - first_ns) * 1e-9 : 0.0);
+    out.pcap = reader.counters();
+    return out;
+}
+
+void print_datagrams(const std::string& pcap, const Datagrams& g, int lidar_port, int imu_port) {
+    const io::PcapCounters& pc = g.pcap;
+    std::printf("file: %s (%llu bytes), link type %s, %llu records, %.3f s\n", pcap.c_str(),
+                ull(std::filesystem::file_size(pcap)), g.link.c_str(), ull(pc.frames),
+                g.count ? double(g.last_ns - g.first_ns) * 1e-9 : 0.0);
     std::printf(
         "udp: %llu datagrams; %llu IPv4 fragments, %llu datagrams reassembled, %llu "
         "dropped; %llu non-UDP records, %llu malformed\n",
-        ull(datagrams), ull(pc.ipv4_fragments), ull(pc.reassembled), ull(pc.reassembly_dropped),
+        ull(g.count), ull(pc.ipv4_fragments), ull(pc.reassembled), ull(pc.reassembly_dropped),
         ull(pc.non_udp), ull(pc.malformed));
-    if (pc.truncated_file) std::printf("warning: the file is truncated (%s)\n", pc.error.c_str());
-
-    const std::string meta = io::metadata_path_for(o.pcap, o.meta);
-    std::optional<ouster::SensorInfo> info;
-    if (!meta.empty()) {
-        try {
-            info = ouster::load_metadata(meta);
-        } catch (const ouster::MetadataError& e) {
-            std::cerr << "persontrack info: " << e.what() << "\n";
-            return std::filesystem::exists(meta) ? kExitDataErr : kExitNoInput;
-        }
-    }
-    const int lidar_port = o.lidar_port >= 0 ? o.lidar_port : info ? info->udp_port_lidar : -1;
-    const int imu_port = o.imu_port >= 0 ? o.imu_port : info ? info->udp_port_imu : -1;
-    for (const auto& [port, sizes] : ports) {
+    for (const auto& [port, sizes] : g.ports) {
         ull n = 0;
         for (const auto& kv : sizes) n += kv.second;
         std::printf("port %d: %llu datagrams%s%s\n", port, n,
@@ -90,19 +78,18 @@ int run_info(const InfoOptions& o) {
         for (const auto& [size, count] : sizes)
             std::printf("  %llu x %zu bytes: %s\n", count, size, guess_stream(size).c_str());
     }
-    if (!info) {
-        std::printf("metadata: none (give --meta M.json for frames and loss)\n");
-        return kExitOk;
-    }
-    const ouster::PacketFormat pf = ouster::make_packet_format(*info);
+}
+
+// Pass 2: the lidar stream batched into scans.
+void print_scans(const CaptureInput& in, int imu_port) {
+    const ouster::SensorInfo& info = in.info;
+    const ouster::PacketFormat pf = ouster::make_packet_format(info);
     std::printf(
         "metadata: %s: %s %s, %s, %s, %d x %d, lidar port %d (%zu-byte packets), imu "
         "port %d\n",
-        meta.c_str(), info->prod_line.c_str(), info->fw_rev.c_str(), info->lidar_mode.c_str(),
-        ouster::to_string(info->udp_profile_lidar), info->pixels_per_column,
-        info->columns_per_frame, lidar_port, pf.lidar_packet_size, imu_port);
-
-    // Pass 2: batch the lidar stream into scans.
+        in.meta.c_str(), info.prod_line.c_str(), info.fw_rev.c_str(), info.lidar_mode.c_str(),
+        ouster::to_string(info.udp_profile_lidar), info.pixels_per_column, info.columns_per_frame,
+        in.lidar_port, pf.lidar_packet_size, imu_port);
     int first = -1, last = -1;
     io::CaptureCallbacks cb;
     cb.on_scan = [&](const ouster::LidarScan& s) {
@@ -110,7 +97,7 @@ int run_info(const InfoOptions& o) {
         last = s.frame_id;
         return true;
     };
-    const io::CaptureStats st = io::decode_capture(o.pcap, *info, cb, lidar_port, imu_port);
+    const io::CaptureStats st = io::decode_capture(in.pcap, info, cb, in.lidar_port, imu_port);
     const ouster::BatcherCounters& b = st.batcher;
     std::printf(
         "lidar: %llu packets accepted; dropped: %llu wrong size, %llu bad CRC, %llu late; "
@@ -125,9 +112,28 @@ int run_info(const InfoOptions& o) {
         ull(b.lost_columns), ull(b.invalid_columns), ull(b.bad_measurement_id),
         ull(b.init_id_changes), ull(b.unfinished_at_end));
     std::printf("imu: %llu packets\n", ull(st.imu_datagrams));
-    const std::string mismatch = ouster::size_mismatch_message(b, pf);
-    if (!mismatch.empty()) std::printf("warning: %s\n", mismatch.c_str());
-    return kExitOk;
+    std::fflush(stdout);
+    judge_decoding("info", in, st);
+}
+
+int run_info(const InfoOptions& o) {
+    try {
+        const CaptureInput in = open_capture_optional_meta(o.pcap, o.meta, o.lidar_port);
+        const Datagrams g = read_datagrams(o.pcap);
+        const bool meta = !in.meta.empty();
+        const int imu_port = o.imu_port >= 0 ? o.imu_port : meta ? in.info.udp_port_imu : -1;
+        print_datagrams(o.pcap, g, in.lidar_port, imu_port);
+        if (!meta) {
+            const std::string cut = truncation_warning(o.pcap, g.pcap, 0);
+            if (!cut.empty()) warn("info", cut);
+            std::printf("metadata: none (give --meta M.json for frames and loss)\n");
+            return kExitOk;
+        }
+        print_scans(in, imu_port);
+        return kExitOk;
+    } catch (const std::exception&) {
+        return report_current("info", std::current_exception(), o.pcap);
+    }
 }
 
 }  // namespace
@@ -138,8 +144,10 @@ void add_info(CLI::App& app, int& exit_code) {
         "info", "Show a capture's streams, ports, packet sizes, fragments and frames");
     sub->add_option("pcap", o->pcap, "Capture (.pcap)")->required();
     sub->add_option("--meta", o->meta, "Sensor metadata JSON (default: the .json beside the pcap)");
-    sub->add_option("--lidar-port", o->lidar_port, "Lidar UDP port (default: from the metadata)");
-    sub->add_option("--imu-port", o->imu_port, "IMU UDP port (default: from the metadata)");
+    sub->add_option("--lidar-port", o->lidar_port, "Lidar UDP port (default: from the metadata)")
+        ->check(CLI::Range(1, 65535));
+    sub->add_option("--imu-port", o->imu_port, "IMU UDP port (default: from the metadata)")
+        ->check(CLI::Range(1, 65535));
     sub->callback([o, &exit_code] { exit_code = run_info(*o); });
 }
 

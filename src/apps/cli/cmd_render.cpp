@@ -5,15 +5,17 @@
 #include <iostream>
 #include <memory>
 
+#include "capture_input.h"
 #include "commands.h"
+#include "input_error.h"
 #include "persontrack/exit_codes.h"
 #include "persontrack/io/pcap_scans.h"
 #include "persontrack/ouster/metadata.h"
 #include "persontrack/ouster/xyz_lut.h"
 #include "persontrack/sim/render.h"
 #include "persontrack/sim/simulator.h"
-#include "render_input_error.h"
 #include "render_labels.h"
+#include "scene_picture.h"
 
 namespace persontrack::cli {
 namespace {
@@ -27,16 +29,13 @@ struct RenderOptions {
     bool trail = false;
     bool labels = false, voxels = false;  // --labels: the pipeline's debug labels instead
     std::string preset = "default";
+    bool fit = true;  // neither --extent nor --px-per-m: frame the persons (view_around)
 };
-
-bool ends_with(const std::string& s, const std::string& tail) {
-    return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
 
 // Truth lines by frame index order; a missing file is an input error.
 std::vector<sim::FrameTruth> read_truth(const std::string& path) {
     std::ifstream in(path);
-    if (!in) throw std::invalid_argument(path + ": cannot be read");
+    if (!in) throw CliError(Problem::MissingInput, path, "cannot be read");
     std::vector<sim::FrameTruth> out;
     std::string line;
     int n = 0;
@@ -46,16 +45,10 @@ std::vector<sim::FrameTruth> read_truth(const std::string& path) {
         try {
             out.push_back(sim::parse_truth_line(line));
         } catch (const std::runtime_error& e) {
-            throw std::domain_error(path + ":" + std::to_string(n) + ": " + e.what());
+            throw CliError(Problem::BadInput, path + ":" + std::to_string(n), e.what());
         }
     }
     return out;
-}
-
-void draw_trail(sim::Canvas& canvas, const std::vector<sim::FrameTruth>& truth) {
-    for (const auto& t : truth)
-        for (const auto& p : t.persons)
-            if (p.visible) canvas.point(p.x, p.y, sim::id_colour(p.id), 1);
 }
 
 int render_labels(const RenderOptions& o, const sim::BevView& view) {
@@ -67,17 +60,81 @@ int render_labels(const RenderOptions& o, const sim::BevView& view) {
     l.frame = o.frame;
     l.seed = o.seed;
     l.view = view;
+    l.fit = o.fit;
     l.voxels = o.voxels;
     try {
         if (!o.truth.empty()) l.truth_lines = read_truth(o.truth);
-    } catch (const std::invalid_argument& e) {
-        std::cerr << "persontrack render: " << e.what() << "\n";
-        return kExitNoInput;
-    } catch (const std::domain_error& e) {
-        std::cerr << "persontrack render: " << e.what() << "\n";
-        return kExitDataErr;
+    } catch (const CliError& e) {
+        return report("render", e);
     }
     return run_render_labels(l);
+}
+
+// What the plain picture shows: the scan's points and, when known, the truth of its frame.
+struct Scene {
+    std::vector<float> xyz;
+    std::string caption;
+    sim::FrameTruth truth;
+    bool have_truth = false;
+    std::vector<sim::FrameTruth> all_truth;  // the trail
+};
+
+Scene scenario_scene(const RenderOptions& o) {
+    Scene sc;
+    sim::Simulator simulator(sim::load_scenario(o.input), o.seed);
+    const int frame = std::max(0, o.frame);
+    if (frame >= simulator.frame_count())
+        throw CliError(Problem::FrameNotFound, o.input,
+                       "--frame " + std::to_string(frame) + " is past the last frame (" +
+                           std::to_string(simulator.frame_count() - 1) + ")");
+    sim::SimFrame f;
+    if (o.trail)
+        for (int i = 0; i < simulator.frame_count(); ++i) {
+            simulator.frame(i, f);
+            sc.all_truth.push_back(f.truth);
+        }
+    simulator.frame(frame, f);
+    ouster::cartesian(f.scan, ouster::make_xyz_lut(simulator.info()), sc.xyz);
+    sc.caption = o.input + ", frame " + std::to_string(frame) + " (frame_id " +
+                 std::to_string(f.truth.frame_id) + ")";
+    sc.truth = f.truth;
+    sc.have_truth = true;
+    return sc;
+}
+
+Scene capture_scene(const RenderOptions& o) {
+    Scene sc;
+    const CaptureInput in = open_capture(o.input, o.meta);
+    const auto lut = ouster::make_xyz_lut(in.info);
+    bool found = false;
+    int first = -1, last = -1;
+    uint16_t frame_id = 0;
+    io::CaptureCallbacks cb;
+    cb.on_scan = [&](const ouster::LidarScan& scan) {
+        if (first < 0) first = scan.frame_id;
+        last = scan.frame_id;
+        if (o.frame >= 0 && scan.frame_id != o.frame) return true;
+        ouster::cartesian(scan, lut, sc.xyz);
+        frame_id = scan.frame_id;
+        found = true;
+        return false;
+    };
+    judge_decoding("render", in, io::decode_capture(in.pcap, in.info, cb, in.lidar_port));
+    if (!found)
+        throw CliError(Problem::FrameNotFound, o.input,
+                       "no frame_id " + std::to_string(o.frame) + " (frames " +
+                           std::to_string(first) + ".." + std::to_string(last) + ")");
+    sc.caption = o.input + ", frame_id " + std::to_string(frame_id);
+    if (o.truth.empty()) return sc;
+    sc.all_truth = read_truth(o.truth);
+    for (const auto& t : sc.all_truth)
+        if (t.frame_id == frame_id) {
+            sc.truth = t;
+            sc.have_truth = true;
+            return sc;
+        }
+    warn("render", o.truth + ": no line for frame_id " + std::to_string(frame_id));
+    return sc;
 }
 
 int run_render(const RenderOptions& o) {
@@ -94,83 +151,26 @@ int run_render(const RenderOptions& o) {
         return kExitUsage;
     }
     if (o.labels) return render_labels(o, view);
-    sim::Canvas canvas(view);
-    canvas.grid(1.0, {238, 238, 238});
-    std::vector<float> xyz;
-    sim::FrameTruth truth;
-    bool have_truth = false;
-    std::vector<sim::FrameTruth> all_truth;
+    Scene sc;
     try {
-        if (ends_with(o.input, ".yaml") || ends_with(o.input, ".yml")) {
-            sim::Simulator simulator(sim::load_scenario(o.input), o.seed);
-            const int frame = std::max(0, o.frame);
-            if (frame >= simulator.frame_count()) {
-                std::cerr << "persontrack render: " << o.input << ": --frame " << frame
-                          << " is past the last frame (" << simulator.frame_count() - 1 << ")\n";
-                return kExitUsage;
-            }
-            sim::SimFrame f;
-            if (o.trail)
-                for (int i = 0; i < simulator.frame_count(); ++i) {
-                    simulator.frame(i, f);
-                    all_truth.push_back(f.truth);
-                }
-            simulator.frame(frame, f);
-            const auto lut = ouster::make_xyz_lut(simulator.info());
-            ouster::cartesian(f.scan, lut, xyz);
-            truth = f.truth;
-            have_truth = true;
-        } else {
-            std::string meta = o.meta;
-            if (meta.empty())
-                meta = std::filesystem::path(o.input).replace_extension(".json").string();
-            const auto info = ouster::load_metadata(meta);
-            const auto lut = ouster::make_xyz_lut(info);
-            int seen = 0;
-            bool found = false;
-            uint16_t frame_id = 0, first = 0, last = 0;
-            io::CaptureCallbacks cb;
-            cb.on_scan = [&](const ouster::LidarScan& scan) {
-                if (seen++ == 0) first = scan.frame_id;
-                last = scan.frame_id;
-                if (o.frame >= 0 && scan.frame_id != o.frame) return true;
-                ouster::cartesian(scan, lut, xyz);
-                frame_id = scan.frame_id;
-                found = true;
-                return false;
-            };
-            io::decode_capture(o.input, info, cb);
-            if (!found) {
-                std::cerr << "persontrack render: " << o.input << ": no frame_id " << o.frame
-                          << " (" << seen << " scans, frames " << first << ".." << last << ")\n";
-                return kExitUsage;
-            }
-            if (!o.truth.empty()) {
-                all_truth = read_truth(o.truth);
-                for (const auto& t : all_truth)
-                    if (t.frame_id == frame_id) {
-                        truth = t;
-                        have_truth = true;
-                        break;
-                    }
-                if (!have_truth)
-                    std::cerr << "persontrack render: " << o.truth << ": no line for frame_id "
-                              << frame_id << "\n";
-            }
-        }
+        sc = is_scenario(o.input) ? scenario_scene(o) : capture_scene(o);
     } catch (const std::exception&) {
-        return render_input_error(std::current_exception());
+        return report_current("render", std::current_exception(), o.input);
     }
-    sim::draw_points(canvas, xyz);
-    if (o.trail) draw_trail(canvas, all_truth);
-    if (have_truth) sim::draw_truth(canvas, truth);
-    canvas.sensor_marker({0, 0, 0});
+    std::vector<std::pair<double, double>> persons;
+    if (sc.have_truth)
+        for (const auto& p : sc.truth.persons) persons.emplace_back(p.x, p.y);
+    ScenePicture pic;
+    pic.caption = sc.caption + ": " + std::to_string(persons.size()) + " truth persons";
+    pic.xyz = &sc.xyz;
+    pic.truth = sc.have_truth ? &sc.truth : nullptr;
+    pic.trail = o.trail ? &sc.all_truth : nullptr;
     try {
-        canvas.write_png(o.out);
+        write_scene_picture(pic, o.fit ? view_around(persons) : view, o.out);
     } catch (const std::runtime_error& e) {
-        std::cerr << "persontrack render: " << e.what() << "\n";
-        return kExitCantCreat;
+        return report("render", CliError(Problem::CannotCreate, "", e.what()));
     }
+    std::printf("%s -> %s\n", pic.caption.c_str(), o.out.c_str());
     return kExitOk;
 }
 
@@ -205,12 +205,14 @@ void add_render(CLI::App& app, int& exit_code) {
         ->check(CLI::Range(0, 65535));
     cmd->add_option("--out", o->out, "PNG file to write")->required();
     cmd->add_option("--seed", o->seed, "Noise seed when rendering a scenario")->default_val(1);
-    cmd->add_option("--extent", o->extent, "View x0 x1 y0 y1 in sensor-frame metres")
-        ->expected(4)
-        ->default_str("-1 13 -7 7");
-    cmd->add_option("--px-per-m", o->px_per_m, "Pixels per metre")
-        ->default_val(40)
-        ->check(CLI::Range(2.0, 400.0));
+    auto* extent = cmd->add_option("--extent", o->extent,
+                                   "View x0 x1 y0 y1 in sensor-frame metres (default: the persons' "
+                                   "area with 2.5 m around it, else -1 13 -7 7)")
+                       ->expected(4);
+    auto* scale = cmd->add_option("--px-per-m", o->px_per_m,
+                                  "Pixels per metre (default: 840 pixels across the view; 40 with "
+                                  "--extent)")
+                      ->check(CLI::Range(2.0, 400.0));
     auto* trail =
         cmd->add_flag("--trail", o->trail, "Also dot every truth person position of the run");
     auto* labels = cmd->add_flag("--labels", o->labels,
@@ -221,7 +223,10 @@ void add_render(CLI::App& app, int& exit_code) {
     cmd->add_option("--preset", o->preset, "With --labels: pipeline preset, default or paper")
         ->default_val("default")
         ->needs(labels);
-    cmd->callback([o, &exit_code] { exit_code = run_render(*o); });
+    cmd->callback([o, extent, scale, &exit_code] {
+        o->fit = extent->count() == 0 && scale->count() == 0;
+        exit_code = run_render(*o);
+    });
 }
 
 }  // namespace persontrack::cli

@@ -5,7 +5,9 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "capture_input.h"
 #include "commands.h"
+#include "input_error.h"
 #include "persontrack/daemon/config.h"
 #include "persontrack/daemon/offline_replay.h"
 #include "persontrack/exit_codes.h"
@@ -62,7 +64,23 @@ std::string objects_line(const perception::FrameResult& r) {
         .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
-int run_replay(const ReplayCliOptions& c) {
+// The pipeline settings through the daemon's own config rules, so both runs mean the same keys.
+void apply_config(const ReplayCliOptions& c, daemon::ReplayOptions& o) {
+    std::vector<daemon::Override> overrides;
+    if (!c.preset.empty()) overrides.push_back({"pipeline.preset", c.preset});
+    for (const auto& s : c.sets) {
+        daemon::Override ov = daemon::parse_override(s);
+        if (ov.key.rfind("pipeline.", 0) != 0)
+            throw CliError(Problem::BadArgument, "--set " + s,
+                           "only pipeline.* keys apply to a replay");
+        overrides.push_back(ov);
+    }
+    const daemon::DaemonConfig cfg = daemon::load_config(c.config, overrides);
+    o.params = cfg.pipeline;
+    o.frame_period_from_sensor = !cfg.frame_period_set;
+}
+
+daemon::ReplayOptions replay_options(const ReplayCliOptions& c) {
     daemon::ReplayOptions o;
     o.pcap_path = c.pcap;
     o.meta_path = c.meta;
@@ -70,52 +88,36 @@ int run_replay(const ReplayCliOptions& c) {
     o.zero_latency = c.zero_latency;
     o.max_frames = c.frames;
     o.lidar_port = c.lidar_port;
-    if (!parse_rate(c.rate, o.rate)) {
-        std::cerr << "persontrack replay: --rate " << c.rate << ": expected a number > 0 or max\n";
-        return kExitUsage;
-    }
-    // Pipeline settings through the daemon's own config rules, so both runs mean the same keys.
-    try {
-        std::vector<daemon::Override> overrides;
-        if (!c.preset.empty()) overrides.push_back({"pipeline.preset", c.preset});
-        for (const auto& s : c.sets) {
-            daemon::Override ov = daemon::parse_override(s);
-            if (ov.key.rfind("pipeline.", 0) != 0) {
-                std::cerr << "persontrack replay: --set " << s
-                          << ": only pipeline.* keys apply to a replay\n";
-                return kExitUsage;
-            }
-            overrides.push_back(ov);
-        }
-        const daemon::DaemonConfig cfg = daemon::load_config(c.config, overrides);
-        o.params = cfg.pipeline;
-        o.frame_period_from_sensor = !cfg.frame_period_set;
-    } catch (const daemon::ConfigError& e) {
-        std::cerr << "persontrack replay: " << e.what() << "\n";
-        return kExitConfig;
-    }
+    if (!parse_rate(c.rate, o.rate))
+        throw CliError(Problem::BadArgument, "--rate " + c.rate, "expected a number > 0 or max");
+    apply_config(c, o);
+    return o;
+}
 
-    std::ofstream objects_file;
-    if (!c.objects.empty()) {
-        o.params.debug = true;
-        objects_file.open(c.objects, std::ios::binary | std::ios::trunc);
-        if (!objects_file) {
-            std::cerr << "persontrack replay: " << c.objects << ": cannot open for writing\n";
-            return kExitCantCreat;
-        }
-    }
+// An output file opened for writing, or stdout for "-".
+std::ostream& open_out(const std::string& path, std::ofstream& file) {
+    if (path == "-") return std::cout;
+    file.open(path, std::ios::binary | std::ios::trunc);
+    if (!file) throw CliError(Problem::CannotCreate, path);
+    return file;
+}
 
-    std::ofstream file;
-    std::ostream* out = &std::cout;
-    if (c.out != "-") {
-        file.open(c.out, std::ios::binary | std::ios::trunc);
-        if (!file) {
-            std::cerr << "persontrack replay: " << c.out << ": cannot open for writing\n";
-            return kExitCantCreat;
-        }
-        out = &file;
-    }
+void print_summary(const daemon::ReplayStats& s) {
+    std::fprintf(
+        stderr,
+        "replay: %llu scans, %llu processed, %llu skipped; processing median "
+        "%.2f ms, max %.2f ms; %llu lidar packets (%llu dropped), %llu lost "
+        "columns\n",
+        (unsigned long long)s.scans, (unsigned long long)s.processed, (unsigned long long)s.skipped,
+        s.processing_ms_median, s.processing_ms_max, (unsigned long long)s.lidar_packets,
+        (unsigned long long)(s.batcher.wrong_size + s.batcher.bad_crc + s.batcher.late_packets),
+        (unsigned long long)s.batcher.lost_columns);
+}
 
+// The capture through the pipeline into `out` (and the objects file); the stream is judged
+// like every other tool's decoding afterwards.
+void replay(const ReplayCliOptions& c, const daemon::ReplayOptions& o, const CaptureInput& in,
+            std::ostream& out, std::ofstream& objects) {
     double last_report = 0;
     auto progress = [&](const daemon::ReplayStats& s) {
         if (c.quiet || s.wall_s - last_report < 2.0) return;
@@ -124,42 +126,37 @@ int run_replay(const ReplayCliOptions& c) {
                      (unsigned long long)s.processed, (unsigned long long)s.skipped, s.capture_s,
                      s.wall_s);
     };
+    auto sink = [&](const perception::FrameResult& r, const std::string& line) {
+        out << line << '\n';
+        if (objects.is_open()) objects << objects_line(r) << '\n';
+    };
+    const daemon::ReplayStats s = daemon::run_offline_replay(o, sink, progress);
+    out.flush();
+    if (!out) throw CliError(Problem::WriteFailed, c.out);
+    if (!c.quiet) print_summary(s);
+    io::CaptureStats st;
+    st.pcap = s.pcap;
+    st.batcher = s.batcher;
+    st.lidar_datagrams = s.lidar_packets;
+    st.scans = s.scans;
+    judge_decoding("replay", in, st);
+}
+
+int run_replay(const ReplayCliOptions& c) {
     try {
-        const daemon::ReplayStats s = daemon::run_offline_replay(
-            o,
-            [&](const perception::FrameResult& r, const std::string& line) {
-                *out << line << '\n';
-                if (objects_file.is_open()) objects_file << objects_line(r) << '\n';
-            },
-            progress);
-        out->flush();
-        if (!*out) {
-            std::cerr << "persontrack replay: " << c.out << ": write failed\n";
-            return kExitIoErr;
+        daemon::ReplayOptions o = replay_options(c);
+        const CaptureInput in = open_capture(c.pcap, c.meta, c.lidar_port > 0 ? c.lidar_port : -1);
+        o.meta_path = in.meta;
+        std::ofstream objects_file, file;
+        if (!c.objects.empty()) {
+            o.params.debug = true;
+            open_out(c.objects, objects_file);
         }
-        if (!c.quiet) {
-            std::fprintf(stderr,
-                         "replay: %llu scans, %llu processed, %llu skipped; processing median "
-                         "%.2f ms, max %.2f ms; %llu lidar packets (%llu dropped), %llu lost "
-                         "columns\n",
-                         (unsigned long long)s.scans, (unsigned long long)s.processed,
-                         (unsigned long long)s.skipped, s.processing_ms_median, s.processing_ms_max,
-                         (unsigned long long)s.lidar_packets,
-                         (unsigned long long)(s.batcher.wrong_size + s.batcher.bad_crc +
-                                              s.batcher.late_packets),
-                         (unsigned long long)s.batcher.lost_columns);
-        }
-        if (s.scans == 0) {
-            std::cerr << "persontrack replay: " << c.pcap << ": no lidar scan in the capture\n";
-            return kExitDataErr;
-        }
+        std::ostream& out = open_out(c.out, file);
+        replay(c, o, in, out, objects_file);
         return kExitOk;
-    } catch (const daemon::ReplayError& e) {
-        std::cerr << "persontrack replay: " << e.what() << "\n";
-        return e.exit_code;
-    } catch (const std::exception& e) {
-        std::cerr << "persontrack replay: " << c.pcap << ": " << e.what() << "\n";
-        return kExitSoftware;
+    } catch (const std::exception&) {
+        return report_current("replay", std::current_exception(), c.pcap);
     }
 }
 

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "legend.h"
+
 namespace persontrack::cli {
 namespace {
 
@@ -38,14 +40,71 @@ void draw_labelled_points(sim::Canvas& c, const perception::ScanPoints& scan, co
 
 char vote_char(int v) { return v > 0 ? '+' : (v < 0 ? '-' : '0'); }
 
-// Which objects get text: all of them on a moving-object frame, only the persons and the ones the
-// shape voter thought persons on a full scan (thousands of objects would bury the picture).
-bool labelled(const DebugObject& o, size_t objects) {
-    return objects <= 40 || o.person || o.votes.shape > 0;
+// The object's box in pixels (x_max is the top row, y_max the left column).
+sim::PixelBox pixel_box(const sim::BevView& map, const DebugObject& o) {
+    sim::PixelBox b;
+    map.to_pixel(o.max_x, o.max_y, b.col0, b.row0);
+    map.to_pixel(o.min_x, o.min_y, b.col1, b.row1);
+    return b;
 }
 
-void draw_objects(sim::Canvas& c, const sim::BevView& map, const DebugFrame& d,
+struct Label {
+    const DebugObject* object;
+    std::string lines[3];
+};
+
+std::vector<Label> label_texts(const perception::FrameResult& r) {
+    std::vector<Label> out;
+    const auto& objects = r.debug.objects;
+    for (const auto& o : objects) {
+        if (!labelled(o, objects.size())) continue;
+        Label l{&o, {}};
+        const std::string track = track_text(r, o.track_id);
+        l.lines[0] =
+            std::string(o.person ? "PERSON" : "background") + (track.empty() ? "" : "  " + track);
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "shape%c normals%c shadow%c", vote_char(o.votes.shape),
+                      vote_char(o.votes.normals), vote_char(o.votes.shadow));
+        l.lines[1] = buf;
+        std::snprintf(buf, sizeof buf, "h %.2f w %.2f l %.2f m, %d pts", o.height, o.width,
+                      o.length, o.points);
+        l.lines[2] = buf;
+        out.push_back(std::move(l));
+    }
+    return out;
+}
+
+// A label's text on a pale backing, so it reads over points and grid; a leader line joins it to
+// its object when the label had to move away from the box.
+void draw_label(sim::Canvas& c, const Label& l, const sim::PixelBox& at, const sim::PixelBox& box,
+                const TextPainter& text) {
+    for (int r = at.row0; r <= at.row1; ++r)
+        for (int k = at.col0; k <= at.col1; ++k) {
+            if (k < 0 || r < 0 || k >= c.width() || r >= c.height()) continue;
+            const uint8_t* p = &c.rgb()[(size_t(r) * c.width() + k) * 3];
+            auto pale = [](uint8_t v) { return uint8_t(255 - (255 - v) / 4); };
+            c.pixel(k, r, {pale(p[0]), pale(p[1]), pale(p[2])});
+        }
+    const bool near = at.col0 <= box.col1 + 8 && box.col0 <= at.col1 + 8 &&
+                      at.row0 <= box.row1 + 8 && box.row0 <= at.row1 + 8;
+    const sim::Rgb ink = l.object->person ? kPersonBox : sim::Rgb{40, 40, 40};
+    if (!near) {  // from the label's edge nearest the box to the box's top corner
+        const int from_col = at.col0 > box.col1 ? at.col0 : at.col1;
+        const int to_col = at.col0 > box.col1 ? box.col1 : box.col0;
+        const int steps = std::max({std::abs(to_col - from_col), std::abs(box.row0 - at.row0), 1});
+        for (int k = 0; k <= steps; ++k)
+            c.pixel(from_col + (to_col - from_col) * k / steps,
+                    at.row0 + (box.row0 - at.row0) * k / steps, ink);
+    }
+    const int lh = text.line_height();
+    text.draw(c, at.col0 + 2, at.row0 + lh - 3, l.lines[0], ink);
+    text.draw(c, at.col0 + 2, at.row0 + 2 * lh - 3, l.lines[1], {40, 40, 40});
+    text.draw(c, at.col0 + 2, at.row0 + 3 * lh - 3, l.lines[2], {40, 40, 40});
+}
+
+void draw_objects(sim::Canvas& c, const sim::BevView& map, const perception::FrameResult& r,
                   const LabelPictureInfo& info, const TextPainter& text) {
+    const DebugFrame& d = r.debug;
     if (info.voxels)
         for (const auto& v : d.voxels) {
             const bool person = v.object >= 0 && d.objects[size_t(v.object)].person;
@@ -54,26 +113,31 @@ void draw_objects(sim::Canvas& c, const sim::BevView& map, const DebugFrame& d,
         }
     for (const auto& o : d.objects)
         rect(c, o.min_x, o.min_y, o.max_x, o.max_y, o.person ? kPersonBox : kBackgroundBox);
-    for (const auto& o : d.objects) {
-        if (!labelled(o, d.objects.size())) continue;
-        int col, row;
-        if (!map.to_pixel(o.max_x, o.min_y, col, row)) continue;  // top right corner of the box
-        char line1[64], line2[64], line3[64];
-        if (o.track_id > 0)
-            std::snprintf(line1, sizeof line1, "%s  track %d", o.person ? "PERSON" : "background",
-                          o.track_id);
-        else
-            std::snprintf(line1, sizeof line1, "%s", o.person ? "PERSON" : "background");
-        std::snprintf(line2, sizeof line2, "shape%c normals%c shadow%c", vote_char(o.votes.shape),
-                      vote_char(o.votes.normals), vote_char(o.votes.shadow));
-        std::snprintf(line3, sizeof line3, "h %.2f w %.2f l %.2f m, %d pts", o.height, o.width,
-                      o.length, o.points);
-        const sim::Rgb ink = o.person ? kPersonBox : sim::Rgb{40, 40, 40};
-        const int lh = text.line_height();
-        text.draw(c, col + 4, row + lh - 4, line1, ink);
-        text.draw(c, col + 4, row + 2 * lh - 4, line2, {40, 40, 40});
-        text.draw(c, col + 4, row + 3 * lh - 4, line3, {40, 40, 40});
+    // Persons first, so theirs are the labels that get the places next to their boxes.
+    std::vector<Label> labels = label_texts(r);
+    std::stable_partition(labels.begin(), labels.end(),
+                          [](const Label& l) { return l.object->person; });
+    // Objects outside the map get no label (it would be pulled in, far from its box).
+    const sim::PixelBox whole{0, 0, map.width() - 1, map.height() - 1};
+    labels.erase(
+        std::remove_if(labels.begin(), labels.end(),
+                       [&](const Label& l) { return !pixel_box(map, *l.object).overlaps(whole); }),
+        labels.end());
+    std::vector<sim::LabelSpot> spots;
+    for (const auto& l : labels) {
+        const int w =
+            4 + std::max({text.width(l.lines[0]), text.width(l.lines[1]), text.width(l.lines[2])});
+        spots.push_back({pixel_box(map, *l.object), w, 3 * text.line_height() + 2});
     }
+    std::vector<sim::PixelBox> persons;
+    for (const auto& o : d.objects)
+        if (o.person) persons.push_back(pixel_box(map, o));
+    const std::vector<sim::LabelPlace> at =
+        sim::place_labels(spots, map.width(), map.height(), persons);
+    // A person's label is always drawn; another object's only where it has room of its own.
+    for (size_t i = 0; i < labels.size(); ++i)
+        if (at[i].free || labels[i].object->person)
+            draw_label(c, labels[i], at[i].box, spots[i].object, text);
 }
 
 void draw_grey_truth(sim::Canvas& c, const sim::FrameTruth& t) {
@@ -84,62 +148,70 @@ void draw_grey_truth(sim::Canvas& c, const sim::FrameTruth& t) {
     }
 }
 
-constexpr int kLegendLines = 5;
-
-void swatch(sim::Canvas& c, int col, int row, sim::Rgb colour) {
-    for (int r = row - 9; r <= row; ++r)
-        for (int k = col; k < col + 10; ++k) c.pixel(k, r, colour);
-}
-
-void draw_legend(sim::Canvas& c, int top, const LabelPictureInfo& info, const TextPainter& text) {
-    for (int r = top; r < c.height(); ++r)
-        for (int k = 0; k < c.width(); ++k) c.pixel(k, r, {255, 255, 255});
-    for (int k = 0; k < c.width(); ++k) c.pixel(k, top, {120, 120, 120});
-    const int lh = text.line_height();
-    int row = top + lh + 2, col = 6;
-    text.draw(c, col, row, info.title, {0, 0, 0});
-    row += lh;
-    struct Entry {
-        sim::Rgb colour;
-        const char* what;
-    };
-    const Entry points[] = {{kBackgroundColour, "static (background model)"},
-                            {kMovingColour, "moving"},
-                            {kPersonColour, "person"},
-                            {kGroundColour, "ground"}};
-    for (const auto& e : points) {
-        swatch(c, col, row, e.colour);
-        col += 14 + text.draw(c, col + 14, row, e.what, {0, 0, 0}) + 12;
-    }
-    row += lh;
-    col = 6;
-    swatch(c, col, row, kPersonBox);
-    col += 14 + text.draw(c, col + 14, row, "person object", {0, 0, 0}) + 12;
-    swatch(c, col, row, kBackgroundBox);
-    col += 14 +
-           text.draw(c, col + 14, row, info.voxels ? "other object (and voxels)" : "other object",
-                     {0, 0, 0}) +
-           12;
-    swatch(c, col, row, kTruthColour);
-    text.draw(c, col + 14, row, "truth, 0.5 m match circle", {0, 0, 0});
-    row += lh;
-    text.draw(c, 6, row, "votes: + person, - background, 0 abstains; person iff more + than -",
-              {0, 0, 0});
+Legend label_legend(const LabelPictureInfo& info) {
+    Legend lg;
+    lg.caption = info.title;
+    lg.groups.push_back({{kBackgroundColour, "static (background model)"},
+                         {kMovingColour, "moving"},
+                         {kPersonColour, "person"},
+                         {kGroundColour, "ground"}});
+    lg.groups.push_back(
+        {{kPersonBox, "person object"},
+         {kBackgroundBox, info.voxels ? "other object (and voxels)" : "other object"},
+         {kTruthColour, "truth, 0.5 m match circle"}});
+    lg.notes.push_back("votes: + person, - background, 0 abstains; person iff more + than -");
+    return lg;
 }
 
 }  // namespace
 
-int legend_rows(const TextPainter& text) { return (kLegendLines + 1) * text.line_height(); }
+std::string track_text(const perception::FrameResult& r, int track_id) {
+    if (track_id <= 0) return {};
+    const char* state = "tentative";  // a track the tracker holds but does not report yet
+    for (const auto& t : r.tracks)
+        if (int(t.id) == track_id) state = perception::to_string(t.state);
+    return "track " + std::to_string(track_id) + " (" + state + ")";
+}
 
-void draw_label_picture(sim::Canvas& canvas, const sim::BevView& map,
-                        const perception::ScanPoints& scan, const DebugFrame& debug,
-                        const LabelPictureInfo& info, const TextPainter& text) {
+std::string tracks_summary(const perception::FrameResult& r) {
+    int confirmed = 0, coasting = 0;
+    for (const auto& t : r.tracks)
+        (t.state == perception::TrackState::Coasting ? coasting : confirmed) += 1;
+    // Tentative tracks the labels show, whether or not the tracker listed them.
+    std::vector<int> tentative;
+    for (const auto& t : r.tentative) tentative.push_back(int(t.id));
+    for (const auto& o : r.debug.objects)
+        if (o.track_id > 0 && track_text(r, o.track_id).find("tentative") != std::string::npos &&
+            std::find(tentative.begin(), tentative.end(), o.track_id) == tentative.end())
+            tentative.push_back(o.track_id);
+    const size_t all = r.tracks.size() + tentative.size();
+    return std::to_string(all) + (all == 1 ? " track (" : " tracks (") + std::to_string(confirmed) +
+           " confirmed, " + std::to_string(coasting) + " coasting, " +
+           std::to_string(tentative.size()) + " tentative)";
+}
+
+bool labelled(const DebugObject& o, size_t objects) {
+    return objects <= 40 || o.person || o.votes.shape > 0;
+}
+
+void write_label_picture(const sim::BevView& map, const perception::ScanPoints& scan,
+                         const perception::FrameResult& r, const LabelPictureInfo& info,
+                         const std::string& out) {
+    TextPainter text(12);
+    if (!text.ok())
+        std::fprintf(stderr, "persontrack render: warning: no text on the picture: %s\n",
+                     text.error().c_str());
+    const Legend lg = label_legend(info);
+    sim::BevView with_legend = map;
+    with_legend.x_min -= legend_height(lg, map.width(), text) / map.px_per_m;
+    sim::Canvas canvas(with_legend);
     canvas.grid(1.0, {238, 238, 238});
-    draw_labelled_points(canvas, scan, debug);
+    draw_labelled_points(canvas, scan, r.debug);
     if (info.truth) draw_grey_truth(canvas, *info.truth);
-    draw_objects(canvas, map, debug, info, text);
+    draw_objects(canvas, map, r, info, text);
     canvas.sensor_marker({0, 0, 0});
-    draw_legend(canvas, map.height(), info, text);
+    draw_legend(canvas, map.height(), lg, text);
+    canvas.write_png(out);
 }
 
 }  // namespace persontrack::cli

@@ -27,13 +27,18 @@ struct LabelPictureInfo {
     const sim::FrameTruth* truth = nullptr;  // grey boxes and 0.5 m match circles if given
 };
 
-// Rows of the legend strip below the map (pixels): a canvas for a map of `map` gets this many
-// extra rows at the bottom.
-int legend_rows(const TextPainter& text);
+// An object's track as its label says it: "" when it has none, else "track 11 (tentative)".
+std::string track_text(const perception::FrameResult& r, int track_id);
+// "3 tracks (1 confirmed, 1 coasting, 1 tentative)", counting what the labels show.
+std::string tracks_summary(const perception::FrameResult& r);
+// The objects that get a text label (all on a moving-object frame; on a full scan only persons
+// and those the shape voter called person, or thousands would bury the picture).
+bool labelled(const perception::DebugObject& o, size_t objects);
 
-// Draws everything onto `canvas`, whose view is `map` extended downwards by legend_rows().
-void draw_label_picture(sim::Canvas& canvas, const sim::BevView& map,
-                        const perception::ScanPoints& scan, const perception::DebugFrame& debug,
-                        const LabelPictureInfo& info, const TextPainter& text);
+// Draws the map `map` of the scan with its objects and labels, and the legend strip below it,
+// and writes the PNG (runtime_error naming the file when it cannot be written).
+void write_label_picture(const sim::BevView& map, const perception::ScanPoints& scan,
+                         const perception::FrameResult& result, const LabelPictureInfo& info,
+                         const std::string& out);
 
 }  // namespace persontrack::cli
