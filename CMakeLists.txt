@@ -169,4 +169,12 @@ if(PERSONTRACK_TESTS)
                          WORKING_DIRECTORY "${CMAKE_BINARY_DIR}"
                          PROPERTIES SKIP_REGULAR_EXPRESSION "PT_TEST_SKIPPED: ")
   endforeach()
+  # test_ouster reads `persontrack dump --format pcd` back with PCL's own reader (by file, as the
+  # baseline links PCL: the imported targets drag VTK in).
+  if(TARGET test_ouster)
+    find_library(PT_PCL_io_LIB pcl_io REQUIRED)
+    find_library(PT_PCL_common_LIB pcl_common REQUIRED)
+    target_include_directories(test_ouster PRIVATE ${PCL_INCLUDE_DIRS})
+    target_link_libraries(test_ouster PRIVATE ${PT_PCL_io_LIB} ${PT_PCL_common_LIB})
+  endif()
 endif()

@@ -125,3 +125,43 @@ TEST_CASE("cli replay and eval exit codes name the bad input") {
     CHECK(sh(bin + " eval --truth " + (dir / "absent").string() + " --tracks x") == kExitNoInput);
     CHECK(sh(bin + " eval --truth " + (dir / "walk.truth.jsonl").string()) == kExitUsage);
 }
+
+TEST_CASE("cli eval never scores missing input as perfect", "[cli][eval]") {
+    // Proves issue 20 item 4: an empty or STATUS-only tracks file is an error (it printed 100 %
+    // and MOTA 1.0), a missing one exit 66, and TRACKS lines without tracks score recall 0
+    // against the visible persons of the truth.
+    const std::string bin = pt_test::persontrack_bin();
+    const fs::path pcap = capture(), dir = pcap.parent_path();
+    const std::string truth = (dir / "walk.truth.jsonl").string();
+    std::ofstream(dir / "empty.jsonl").close();
+    CHECK(sh(bin + " eval --truth " + truth + " --tracks " + (dir / "empty.jsonl").string()) ==
+          kExitDataErr);
+    std::ofstream(dir / "status.jsonl") << "{\"class\":\"VERSION\",\"proto_major\":1}\n"
+                                           "{\"class\":\"STATUS\",\"frames\":0}\n";
+    CHECK(sh(bin + " eval --truth " + truth + " --tracks " + (dir / "status.jsonl").string()) ==
+          kExitDataErr);
+    CHECK(sh(bin + " eval --truth " + truth + " --tracks " + (dir / "absent.jsonl").string()) ==
+          kExitNoInput);
+    // TRACKS lines of another capture: no frame of the truth is scored, so nothing is.
+    std::ofstream(dir / "other.jsonl")
+        << "{\"class\":\"TRACKS\",\"frame_id\":60000,\"tracks\":[]}\n";
+    CHECK(sh(bin + " eval --truth " + truth + " --tracks " + (dir / "other.jsonl").string()) ==
+          kExitDataErr);
+
+    // Every truth frame answered with no track: the persons count, none is found.
+    std::ofstream blind(dir / "blind.jsonl");
+    std::istringstream lines(slurp(truth));
+    std::string line;
+    while (std::getline(lines, line))
+        blind << "{\"class\":\"TRACKS\",\"frame_id\":" << nlohmann::json::parse(line)["frame_id"]
+              << ",\"tracks\":[]}\n";
+    blind.close();
+    const auto report = dir / "blind-m.json";
+    REQUIRE(sh(bin + " eval --truth " + truth + " --tracks " + (dir / "blind.jsonl").string() +
+               " --json > " + report.string()) == 0);
+    const auto m = nlohmann::json::parse(slurp(report));
+    CHECK(m["processed_frames"] == 40);
+    CHECK(m["gt_visible"].get<int>() > 20);  // the walker is seen in most frames
+    CHECK(m["recall"] == 0.0);
+    CHECK(m["mota"].get<double>() <= 0.0);
+}

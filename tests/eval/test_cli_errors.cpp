@@ -1,15 +1,22 @@
 // Every persontrack subcommand that reads a capture, run as a user runs it, on each kind of bad
 // input: the same exit code and the same one-line text for the same case in every tool
 // (src/apps/cli/input_error.h has the table; docs/cli.md lists it).
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "persontrack/exit_codes.h"
 #include "persontrack/sim/scenario.h"
@@ -252,4 +259,99 @@ TEST_CASE("sensor-replay: missing and malformed inputs as in the other tools", "
     r = run("sensor-replay " + in.junk + " --meta " + in.meta + " --dest 127.0.0.1 -q");
     CHECK(r.rc == kExitDataErr);
     CHECK_THAT(one_line(r, "sensor-replay"), Catch::Contains(in.junk + ": not a readable pcap"));
+}
+
+TEST_CASE("out-of-range arguments are usage errors (64) before any input is read",
+          "[cli][errors]") {
+    // Proves issue 20 item 8: these ran (or failed later with another code) before.
+    const Inputs& in = inputs();
+    for (const std::string args :
+         {"info " + in.pcap + " --lidar-port 99999", "info " + in.pcap + " --imu-port 0",
+          "digest " + in.pcap + " --lidar-port 70000", "dump " + in.pcap + " --frame -3",
+          "dump " + in.pcap + " --frame 70000", "bench " + in.pcap + " --frames -1",
+          "replay " + in.pcap + " --frames -1", "sensor-replay " + in.pcap + " --dest 127.0.0.1:x",
+          "sensor-replay " + in.pcap + " --dest 127.0.0.1:99999",
+          "sensor-replay " + in.pcap + " --dest [::1",
+          "sensor-replay " + in.pcap + " --dest 127.0.0.1:7502 --lidar-port 7600"}) {
+        const Run r = run(args);
+        INFO(args << "\n" << r.err);
+        CHECK(r.rc == kExitUsage);
+        CHECK(!r.err.empty());
+    }
+}
+
+namespace {
+
+// A UDP socket on a free loopback port (IPv4 or IPv6) counting what arrives.
+struct Listener {
+    int fd = -1;
+    int port = 0;
+    explicit Listener(bool v6) {
+        fd = ::socket(v6 ? AF_INET6 : AF_INET, SOCK_DGRAM, 0);
+        sockaddr_storage ss{};
+        socklen_t len = 0;
+        if (v6) {
+            auto* a = reinterpret_cast<sockaddr_in6*>(&ss);
+            a->sin6_family = AF_INET6;
+            a->sin6_addr = in6addr_loopback;
+            len = sizeof *a;
+        } else {
+            auto* a = reinterpret_cast<sockaddr_in*>(&ss);
+            a->sin_family = AF_INET;
+            a->sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+            len = sizeof *a;
+        }
+        if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&ss), len) != 0) return;
+        int buf = 8 << 20;
+        ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &buf, sizeof buf);
+        ::getsockname(fd, reinterpret_cast<sockaddr*>(&ss), &len);
+        port = ntohs(v6 ? reinterpret_cast<sockaddr_in6*>(&ss)->sin6_port
+                        : reinterpret_cast<sockaddr_in*>(&ss)->sin_port);
+    }
+    ~Listener() {
+        if (fd >= 0) ::close(fd);
+    }
+    // Counts datagrams on a thread while `send` runs, so none is lost to a full buffer.
+    int count_during(const std::function<void()>& send) const {
+        std::atomic<bool> done{false};
+        std::atomic<int> n{0};
+        timeval tv{0, 200000};
+        ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+        std::thread reader([&] {
+            char buf[65536];
+            for (;;) {
+                if (::recv(fd, buf, sizeof buf, 0) > 0)
+                    ++n;
+                else if (done)
+                    return;
+            }
+        });
+        send();
+        done = true;
+        reader.join();
+        return n;
+    }
+};
+
+}  // namespace
+
+TEST_CASE("sensor-replay --dest takes HOST:PORT and [IPv6]:PORT", "[cli][errors]") {
+    // Proves issue 20 item 8: "127.0.0.1:7502" was resolved as a host name and failed; now the
+    // lidar packets arrive at that port (the IMU port stays --imu-port).
+    const Inputs& in = inputs();
+    for (const bool v6 : {false, true}) {
+        Listener l(v6);
+        if (l.port == 0) {
+            WARN("no " << (v6 ? "IPv6" : "IPv4") << " loopback here: not checked");
+            continue;
+        }
+        const std::string dest =
+            v6 ? "[::1]:" + std::to_string(l.port) : "127.0.0.1:" + std::to_string(l.port);
+        Run r;
+        const int got = l.count_during(
+            [&] { r = run("sensor-replay " + in.pcap + " --dest " + dest + " --rate 4 -q"); });
+        INFO(dest << "\n" << r.err);
+        CHECK(r.rc == kExitOk);
+        CHECK(got == 12 * 32);  // 12 scans of 32 lidar packets (512x10, 16 columns each)
+    }
 }

@@ -72,3 +72,59 @@ TEST_CASE("writing a PNG where it cannot go names the file", "[sim][render]") {
     CHECK_THROWS_WITH(canvas.write_png("/nonexistent/dir/x.png"),
                       Catch::Contains("/nonexistent/dir/x.png"));
 }
+
+TEST_CASE("labels of two persons 0.6 m apart do not overlap and stay inside the picture",
+          "[sim][render]") {
+    // Proves issue 20 item 9: each label was drawn at its box's top-right corner, so two persons
+    // 0.6 m apart (24 px at 40 px/m) got labels on top of each other, cut at the image edge.
+    BevView v;  // 560 x 560 px
+    auto box_at = [&](double x, double y) {
+        PixelBox b;
+        v.to_pixel(x + 0.25, y + 0.25, b.col0, b.row0);
+        v.to_pixel(x - 0.25, y - 0.25, b.col1, b.row1);
+        return b;
+    };
+    for (const double y : {0.0, -6.5}) {  // in the middle, and at the right edge of the view
+        const PixelBox a = box_at(6.0, y), b = box_at(6.0, y + 0.6);
+        const std::vector<LabelSpot> spots = {{a, 190, 47}, {b, 190, 47}};
+        const std::vector<LabelPlace> at = place_labels(spots, v.width(), v.height(), {a, b});
+        REQUIRE(at.size() == 2);
+        INFO("y " << y);
+        CHECK(at[0].free);
+        CHECK(at[1].free);
+        CHECK_FALSE(at[0].box.overlaps(at[1].box));
+        for (const auto& p : at) {
+            CHECK(p.box.inside(v.width(), v.height()));
+            CHECK_FALSE(p.box.overlaps(a));  // text never hides a person
+            CHECK_FALSE(p.box.overlaps(b));
+            CHECK(p.box.col1 - p.box.col0 + 1 == 190);
+        }
+    }
+}
+
+TEST_CASE("wrap_words keeps every line within the width", "[sim][render]") {
+    const auto width = [](const std::string& s) { return int(s.size()) * 7; };  // 7 px a char
+    const std::string caption =
+        "frame_id 0 (scan 0): first scan, full classification (model created), 0 moving "
+        "points, 12 objects, 1 persons, 1 track (0 confirmed, 0 coasting, 1 tentative)";
+    const auto lines = wrap_words(caption, 300, width);
+    CHECK(lines.size() >= 4);
+    std::string joined;
+    for (const auto& l : lines) {
+        CHECK(width(l) <= 300);
+        joined += (joined.empty() ? "" : " ") + l;
+    }
+    CHECK(joined == caption);  // nothing lost
+}
+
+TEST_CASE("fit_view frames the persons so one is tens of pixels across", "[sim][render]") {
+    const BevView fallback;
+    const BevView v = fit_view({{8.3, -0.9}, {7.9, -0.3}}, 2.5, 7.0, 840, fallback);
+    int c, r;
+    CHECK(v.to_pixel(8.3, -0.9, c, r));
+    CHECK(v.to_pixel(7.9, -0.3, c, r));
+    CHECK(v.width() <= 842);
+    CHECK(0.5 * v.px_per_m >= 50);  // a 0.5 m wide person: at least 50 px (was 20)
+    const BevView none = fit_view({}, 2.5, 7.0, 840, fallback);
+    CHECK(none.px_per_m == fallback.px_per_m);
+}

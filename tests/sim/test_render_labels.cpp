@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "persontrack/exit_codes.h"
@@ -174,4 +175,94 @@ TEST_CASE("render --labels rejects bad arguments with exit 64 and one line", "[s
         CHECK(!r.err.empty());
         CHECK(std::count(r.err.begin(), r.err.end(), '\n') <= 2);  // CLI11 adds a --help hint
     }
+}
+
+TEST_CASE("render --labels keeps its caption inside a narrow picture", "[sim][cli][render]") {
+    // Proves issue 20 item 9: the caption and legend were drawn on one line each and cut at the
+    // right edge of a picture narrower than the text. Now they wrap: no ink in the last columns.
+    const auto dir = pt_test::scratch_dir("render-labels-narrow");
+    const std::string png = (dir / "narrow.png").string();
+    const Run r = run("render --labels " + pt_test::scenario_path("standing-start") +
+                          " --frame 0 --extent 2 7 -2 2 --px-per-m 60 --out " + png,
+                      dir);
+    INFO(r.err);
+    REQUIRE(r.code == kExitOk);
+    const Image img = read_png(png);
+    REQUIRE(img.w == 240);
+    const int map_rows = 5 * 60;
+    REQUIRE(img.h > map_rows + 60);  // the caption took several lines
+    int ink_at_edge = 0, ink = 0;
+    for (int row = map_rows + 1; row < img.h; ++row)
+        for (int col = 0; col < img.w; ++col) {
+            const uint8_t* p = &img.rgb[(size_t(row) * img.w + col) * 3];
+            const bool dark = p[0] < 160 && p[1] < 160 && p[2] < 160;
+            ink += dark;
+            ink_at_edge += dark && col >= img.w - 3;
+        }
+    CHECK(ink > 500);  // the text is there
+    CHECK(ink_at_edge == 0);
+}
+
+TEST_CASE("render --labels counts the tracks its labels show, tentative ones too",
+          "[sim][cli][render]") {
+    // Proves issue 20 item 9: the caption said "0 tracks" while a box said "track 1" (tentative
+    // on the first scan). The caption's count and stdout's labelled objects now agree.
+    const auto dir = pt_test::scratch_dir("render-labels-tracks");
+    const Run r = run("render --labels " + pt_test::scenario_path("standing-start") +
+                          " --frame 0 --out " + (dir / "t.png").string(),
+                      dir);
+    INFO(r.out << r.err);
+    REQUIRE(r.code == kExitOk);
+    std::istringstream lines(r.out);
+    std::string caption, line;
+    std::getline(lines, caption);
+    std::set<int> ids, tentative;
+    while (std::getline(lines, line)) {
+        const auto at = line.find("track ");
+        if (at == std::string::npos) continue;
+        const int id = std::stoi(line.substr(at + 6));
+        ids.insert(id);
+        if (line.find("(tentative)") != std::string::npos) tentative.insert(id);
+    }
+    REQUIRE(!ids.empty());
+    const auto n_at = caption.find(" track");
+    REQUIRE(n_at != std::string::npos);
+    const int counted = std::stoi(caption.substr(caption.rfind(", ", n_at) + 2));
+    CHECK(counted >= int(ids.size()));
+    CHECK_THAT(caption, Catch::Contains(std::to_string(tentative.size()) + " tentative)"));
+}
+
+TEST_CASE("render's default view makes a person large; the plain picture has a legend",
+          "[sim][cli][render]") {
+    // Proves issue 20 item 9: at the old default (40 px/m over 14 m) a person was about 20 px.
+    // The default now frames the persons: the 0.5 m match circle spans 100 px or more. And the
+    // plain picture gained a legend: its height-ramp swatches are solid 10 x 10 squares.
+    const auto dir = pt_test::scratch_dir("render-default");
+    const std::string png = (dir / "l.png").string();
+    Run r = run(
+        "render --labels " + pt_test::scenario_path("baseline") + " --frame 60 --out " + png, dir);
+    INFO(r.err);
+    REQUIRE(r.code == kExitOk);
+    Image img = read_png(png);
+    int c0 = img.w, c1 = -1;
+    for (int row = 0; row < img.w; ++row)  // the square map, not the legend's grey swatch
+        for (int col = 0; col < img.w; ++col)
+            if (img.is(col, row, 90, 90, 90)) c0 = std::min(c0, col), c1 = std::max(c1, col);
+    CHECK(c1 - c0 >= 100);
+
+    r = run("render " + pt_test::scenario_path("baseline") + " --frame 60 --out " + png, dir);
+    REQUIRE(r.code == kExitOk);
+    img = read_png(png);
+    REQUIRE(img.h > img.w + 30);  // the square map of the persons' area, then the legend strip
+    const sim::Rgb top = sim::height_colour(1.9, 0, 2);
+    bool square = false;
+    for (int row = img.w + 9; row < img.h && !square; ++row)
+        for (int col = 0; col + 10 <= img.w && !square; ++col) {
+            bool all = true;
+            for (int dr = 0; dr < 10 && all; ++dr)
+                for (int dc = 0; dc < 10 && all; ++dc)
+                    all = img.is(col + dc, row - dr, top.r, top.g, top.b);
+            square = all;
+        }
+    CHECK(square);
 }
