@@ -66,7 +66,8 @@ TEST_CASE("persontrack sim writes pcap, truth and metadata like the library", "[
     CHECK(bytes.compare(1, 3, "PNG") == 0);
     const auto past = run("render " + base + ".pcap --frame 9 --out " + png, dir);
     CHECK(past.code == kExitUsage);
-    CHECK(past.err.find("no frame_id 9 (3 scans, frames 0..2)") != std::string::npos);
+    // The same text as dump for a frame the capture does not hold (docs/cli.md).
+    CHECK(past.err.find("no frame_id 9 (frames 0..2)") != std::string::npos);
 }
 
 TEST_CASE("persontrack dump of a simulated frame gives back the hit points", "[sim][cli]") {
