@@ -355,3 +355,18 @@ TEST_CASE("sensor-replay --dest takes HOST:PORT and [IPv6]:PORT", "[cli][errors]
         CHECK(got == 12 * 32);  // 12 scans of 32 lidar packets (512x10, 16 columns each)
     }
 }
+
+TEST_CASE("a missing scenario is exit 66 in every tool that simulates", "[cli][errors]") {
+    // sim and render --labels said 65 (the scenario loader's "file:" error) for a file that is
+    // not there; bench said 66. One case, one code.
+    const std::string absent = (dir() / "absent.yaml").string(), out = (dir() / "s.png").string();
+    for (const std::string args :
+         {"sim " + absent + " --out " + (dir() / "s.pcap").string(),
+          "render " + absent + " --out " + out, "render --labels " + absent + " --out " + out,
+          "bench " + absent}) {
+        const Run r = run(args);
+        INFO(args << "\n" << r.err);
+        CHECK(r.rc == kExitNoInput);
+        CHECK_THAT(r.err, Catch::Contains(absent + ": no such file"));
+    }
+}

@@ -10,12 +10,12 @@
 namespace persontrack::cli {
 namespace {
 
-namespace fs = std::filesystem;
-
 void need_file(const std::string& path, Problem missing) {
-    std::error_code ec;
-    if (!fs::exists(path, ec)) throw CliError(missing, path, "no such file");
-    if (fs::is_directory(path, ec)) throw CliError(missing, path, "is a directory, not a file");
+    try {
+        require_file(path);
+    } catch (const CliError& e) {
+        throw CliError(missing, "", e.what());
+    }
 }
 
 CaptureInput load(const std::string& pcap, const std::string& meta_path, int lidar_port) {

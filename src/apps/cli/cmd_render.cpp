@@ -81,6 +81,7 @@ struct Scene {
 
 Scene scenario_scene(const RenderOptions& o) {
     Scene sc;
+    require_file(o.input);
     sim::Simulator simulator(sim::load_scenario(o.input), o.seed);
     const int frame = std::max(0, o.frame);
     if (frame >= simulator.frame_count())

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "input_error.h"
 #include "persontrack/exit_codes.h"
 #include "persontrack/io/pcap_reader.h"
 #include "persontrack/sim/simulator.h"
@@ -21,11 +22,10 @@ struct SimOptions {
 int run_sim(const SimOptions& o) {
     sim::Scenario sc;
     try {
+        require_file(o.scenario);
         sc = sim::load_scenario(o.scenario);
-    } catch (const sim::ScenarioError& e) {
-        std::cerr << "persontrack sim: " << e.what() << "\n";
-        return std::string(e.what()).find(":0: file:") != std::string::npos ? kExitNoInput
-                                                                            : kExitDataErr;
+    } catch (const std::exception&) {
+        return report_current("sim", std::current_exception(), o.scenario);
     }
     try {
         sim::Simulator simulator(std::move(sc), o.seed);
@@ -41,14 +41,9 @@ int run_sim(const SimOptions& o) {
                       << int(r.frames / std::max(s, 1e-9)) << " frames/s\n";
         return kExitOk;
     } catch (const sim::ScenarioError& e) {
-        std::cerr << "persontrack sim: " << o.scenario << ": " << e.what() << "\n";
-        return kExitDataErr;
-    } catch (const io::PcapError& e) {
-        std::cerr << "persontrack sim: " << e.what() << "\n";
-        return kExitCantCreat;
-    } catch (const std::runtime_error& e) {
-        std::cerr << "persontrack sim: " << e.what() << "\n";
-        return kExitCantCreat;
+        return report("sim", CliError(Problem::BadInput, o.scenario, e.what()));
+    } catch (const std::runtime_error& e) {  // an output that cannot be written
+        return report("sim", CliError(Problem::CannotCreate, "", e.what()));
     }
 }
 

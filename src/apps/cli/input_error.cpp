@@ -2,6 +2,7 @@
 // exceptions onto it.
 #include "input_error.h"
 
+#include <filesystem>
 #include <iostream>
 
 #include "persontrack/daemon/config.h"
@@ -85,6 +86,13 @@ int report_current(const char* tool, const std::exception_ptr& e, const std::str
                   << "\n";
         return kExitSoftware;
     }
+}
+
+void require_file(const std::string& path) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw CliError(Problem::MissingInput, path);
+    if (std::filesystem::is_directory(path, ec))
+        throw CliError(Problem::MissingInput, path, "is a directory, not a file");
 }
 
 void warn(const char* tool, const std::string& text) {

@@ -46,6 +46,9 @@ int report(const char* tool, const CliError& e);
 // CliError; anything else is an internal error (70) naming the subject.
 int report_current(const char* tool, const std::exception_ptr& e, const std::string& subject);
 
+// Throws CliError(MissingInput) when `path` is not there or is a directory.
+void require_file(const std::string& path);
+
 // A warning line on stderr: "persontrack TOOL: warning: TEXT".
 void warn(const char* tool, const std::string& text);
 

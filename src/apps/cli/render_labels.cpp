@@ -34,6 +34,7 @@ using ScanFn = std::function<bool(const perception::ScanPoints&, const sim::Fram
 
 // Feeds a scenario's frames; returns the frame count and sets the frame period.
 int feed_scenario(const LabelRenderOptions& o, float& period, const ScanFn& each) {
+    require_file(o.input);
     sim::Simulator simulator(sim::load_scenario(o.input), o.seed);
     period = float(simulator.frame_period_s());
     const auto lut = ouster::make_xyz_lut(simulator.info());
