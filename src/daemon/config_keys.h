@@ -58,18 +58,17 @@ Setter string_key(Get get) {
         [get](DaemonConfig& c, const YAML::Node& n, const Place& p) { get(c) = read_string(n, p); };
 }
 
-template <typename Get>
-Setter choice_key(Get get, std::vector<std::string> choices) {
-    return [get, choices](DaemonConfig& c, const YAML::Node& n, const Place& p) {
+// One of an option's names (its enum <-> name table), stored as the enum.
+template <typename Get, typename E>
+Setter enum_key(Get get, const perception::NameTable<E>& names) {
+    return [get, &names](DaemonConfig& c, const YAML::Node& n, const Place& p) {
         const std::string v = read_string(n, p);
-        std::string all;
-        for (const auto& ch : choices) {
-            if (v == ch) {
-                get(c) = v;
-                return;
-            }
-            all += (all.empty() ? "" : ", ") + ch;
+        if (const auto e = perception::from_string(names, v)) {
+            get(c) = *e;
+            return;
         }
+        std::string all;
+        for (const auto& [e, name] : names) all += (all.empty() ? "" : ", ") + std::string(name);
         p.fail("unknown value '" + v + "' (expected one of " + all + ")");
     };
 }

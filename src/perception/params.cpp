@@ -5,6 +5,19 @@
 
 namespace persontrack::perception {
 
+const NameTable<Prediction>& prediction_names() {
+    static const NameTable<Prediction> names{{Prediction::Shift, "shift"},
+                                             {Prediction::History, "history"},
+                                             {Prediction::Kalman, "kalman"}};
+    return names;
+}
+
+const NameTable<Assignment>& assignment_names() {
+    static const NameTable<Assignment> names{{Assignment::Gnn, "gnn"},
+                                             {Assignment::Hungarian, "hungarian"}};
+    return names;
+}
+
 PipelineParams preset_params(const std::string& name) {
     PipelineParams p;  // the struct defaults are the "default" preset
     p.preset = name;
@@ -22,8 +35,8 @@ PipelineParams preset_params(const std::string& name) {
     p.classifier.min_height = 0.5f;
     p.classifier.max_floor_gap = 0.f;
     p.roi_skip_background_surface = false;
-    p.tracker.prediction = "shift";
-    p.tracker.assignment = "gnn";
+    p.tracker.prediction = Prediction::Shift;
+    p.tracker.assignment = Assignment::Gnn;
     p.tracker.gate_grows_with_missed = false;
     p.tracker.recover_updates_centre = false;
     p.tracker.coast_occluded = false;

@@ -138,8 +138,8 @@ bool Tracker::extrapolating(const Track& t) const {
 }
 
 Eigen::Vector2f Tracker::velocity_per_scan(const Track& t) const {
-    if (p_.prediction == "kalman") return t.kf_x.tail<2>() * period_;
-    if (p_.prediction == "history" && t.history.size() >= 3) {
+    if (p_.prediction == Prediction::Kalman) return t.kf_x.tail<2>() * period_;
+    if (p_.prediction == Prediction::History && t.history.size() >= 3) {
         // Least-squares line through the kept centres against their scan numbers.
         double st = 0, stt = 0, n = 0;
         Eigen::Vector2d sp(0, 0), stp(0, 0);
@@ -158,7 +158,7 @@ Eigen::Vector2f Tracker::velocity_per_scan(const Track& t) const {
 }
 
 void Tracker::predict(Track& t) {
-    if (p_.prediction == "kalman") {
+    if (p_.prediction == Prediction::Kalman) {
         // Constant-velocity model: x += v dt, with white-acceleration process noise.
         const float dt = period_;
         Eigen::Matrix4f f = Eigen::Matrix4f::Identity();
@@ -191,7 +191,7 @@ void Tracker::person_update(Track& t, const Object& o) {
     t.coasted = 0;
     t.coasting = false;
     ++t.hits;
-    if (p_.prediction == "kalman") {
+    if (p_.prediction == Prediction::Kalman) {
         const float r = p_.kalman_meas * p_.kalman_meas;
         Eigen::Matrix<float, 2, 4> h = Eigen::Matrix<float, 2, 4>::Zero();
         h(0, 0) = h(1, 1) = 1;
@@ -220,7 +220,7 @@ void Tracker::recover_update(Track& t, const Object& o) {
     t.centre = c;
     t.missed = 0;
     t.coasted = 0;
-    if (p_.prediction == "kalman") {
+    if (p_.prediction == Prediction::Kalman) {
         const float r = 4 * p_.kalman_meas * p_.kalman_meas;
         Eigen::Matrix<float, 2, 4> h = Eigen::Matrix<float, 2, 4>::Zero();
         h(0, 0) = h(1, 1) = 1;
@@ -238,6 +238,20 @@ bool Tracker::loosely_person(const Object& o) const {
            o.width <= p_.recover_max_width && o.length <= p_.recover_max_length;
 }
 
+// One scan's bookkeeping, passed between the steps of update().
+struct Tracker::ScanMatch {
+    std::vector<int> persons;             // indices of the person objects
+    std::vector<char> used;               // per object: taken by a track
+    std::vector<char> matched;            // per track (before creation): person-matched
+    std::vector<uint32_t> confirmed_now;  // ids, to revive lost tracks once all are updated
+    std::vector<uint32_t>* object_track = nullptr;
+
+    void take(size_t object, uint32_t id) {
+        used[object] = 1;
+        if (object_track) (*object_track)[object] = id;
+    }
+};
+
 void Tracker::update(const std::vector<Object>& objects, const OcclusionQuery& occluded,
                      std::vector<uint32_t>* object_track) {
     ++scan_;
@@ -246,89 +260,107 @@ void Tracker::update(const std::vector<Object>& objects, const OcclusionQuery& o
         ++t.scans;
         predict(t);
     }
-    // Track update (GNN): person objects against predicted positions, gated per track.
-    std::vector<int> persons;
+    ScanMatch m;
+    m.object_track = object_track;
+    m.used.assign(objects.size(), 0);
+    m.matched.assign(tracks_.size(), 0);
     for (size_t i = 0; i < objects.size(); ++i)
-        if (objects[i].person) persons.push_back(int(i));
-    const int nt = int(tracks_.size()), np = int(persons.size());
-    const float inf = std::numeric_limits<float>::infinity();
-    std::vector<float> cost(size_t(nt) * np, inf);
-    float max_gate = 0;
-    for (int a = 0; a < nt; ++a) {
+        if (objects[i].person) m.persons.push_back(int(i));
+    update_matched(objects, assign(costs(objects, m.persons)), m);  // GNN / Hungarian
+    for (size_t a = 0; a < m.matched.size(); ++a) {
+        Track& t = tracks_[a];
+        if (m.matched[a] || recover(t, objects, m)) continue;  // recover by distance (Alg. 3)
+        coast_or_miss(t, occluded);
+    }
+    delete_eliminated();  // unconfirmed tracks that can no longer reach the threshold, lost ones
+    create_tracks(objects, m);
+    revive_confirmed(m.confirmed_now, object_track);
+}
+
+Tracker::Costs Tracker::costs(const std::vector<Object>& objects,
+                              const std::vector<int>& persons) const {
+    // Person objects against predicted positions, gated per track.
+    Costs c;
+    c.rows = int(tracks_.size());
+    c.cols = int(persons.size());
+    c.cost.assign(size_t(c.rows) * c.cols, std::numeric_limits<float>::infinity());
+    for (int a = 0; a < c.rows; ++a) {
         const float g = gate_for(tracks_[size_t(a)]);
-        max_gate = std::max(max_gate, g);
-        for (int b = 0; b < np; ++b) {
+        c.max_gate = std::max(c.max_gate, g);
+        for (int b = 0; b < c.cols; ++b) {
             const float d =
                 match_distance(tracks_[size_t(a)], objects[size_t(persons[b])], p_.match_last_seen);
-            if (d <= g) cost[size_t(a) * np + b] = d;
+            if (d <= g) c.cost[size_t(a) * c.cols + b] = d;
         }
     }
-    const std::vector<int> match = p_.assignment == "hungarian"
-                                       ? assign_hungarian(cost, nt, np, max_gate)
-                                       : assign_greedy(cost, nt, np, max_gate);
-    std::vector<char> used(objects.size(), 0);
-    std::vector<char> matched(size_t(nt), 0);
-    std::vector<uint32_t> confirmed_now;  // ids, to revive lost tracks once all are updated
-    auto confirm_if_due = [&](Track& t) {
-        if (t.confirmed || t.hits < p_.confirm_hits) return;
-        t.confirmed = true;
-        confirmed_now.push_back(t.id);
-    };
-    for (int a = 0; a < nt; ++a) {
-        if (match[size_t(a)] < 0) continue;
-        const int oi = persons[size_t(match[size_t(a)])];
-        Track& t = tracks_[size_t(a)];
+    return c;
+}
+
+std::vector<int> Tracker::assign(const Costs& c) const {
+    return p_.assignment == Assignment::Hungarian
+               ? assign_hungarian(c.cost, c.rows, c.cols, c.max_gate)
+               : assign_greedy(c.cost, c.rows, c.cols, c.max_gate);
+}
+
+void Tracker::confirm_if_due(Track& t, ScanMatch& m) const {
+    if (t.confirmed || t.hits < p_.confirm_hits) return;
+    t.confirmed = true;
+    m.confirmed_now.push_back(t.id);
+}
+
+void Tracker::update_matched(const std::vector<Object>& objects, const std::vector<int>& match,
+                             ScanMatch& m) {
+    for (size_t a = 0; a < match.size(); ++a) {
+        if (match[a] < 0) continue;
+        const int oi = m.persons[size_t(match[a])];
+        Track& t = tracks_[a];
         person_update(t, objects[size_t(oi)]);
-        confirm_if_due(t);
-        used[size_t(oi)] = 1;
-        matched[size_t(a)] = 1;
-        if (object_track) (*object_track)[size_t(oi)] = t.id;
+        confirm_if_due(t, m);
+        m.take(size_t(oi), t.id);
+        m.matched[a] = 1;
     }
-    // Recover by distance (Alg. 3) for confirmed tracks without a person match.
+}
+
+bool Tracker::recover(Track& t, const std::vector<Object>& objects, ScanMatch& m) {
+    if (!t.confirmed) return false;
     const float rgate = p_.recover_gate_m * period_ / kReferencePeriod;
-    for (int a = 0; a < nt; ++a) {
-        Track& t = tracks_[size_t(a)];
-        if (matched[size_t(a)]) continue;
-        bool recovered = false;
-        if (t.confirmed) {
-            int best = -1;
-            float best_d = rgate;
-            for (size_t i = 0; i < objects.size(); ++i) {
-                if (used[i] || !loosely_person(objects[i])) continue;
-                const float d = ground_distance(t.predicted, objects[i].centroid);
-                if (d <= best_d) {
-                    best_d = d;
-                    best = int(i);
-                }
-            }
-            if (best >= 0) {
-                used[size_t(best)] = 1;
-                recover_update(t, objects[size_t(best)]);
-                if (object_track) (*object_track)[size_t(best)] = t.id;
-                recovered = true;
-            }
+    int best = -1;
+    float best_d = rgate;
+    for (size_t i = 0; i < objects.size(); ++i) {
+        if (m.used[i] || !loosely_person(objects[i])) continue;
+        const float d = ground_distance(t.predicted, objects[i].centroid);
+        if (d <= best_d) {
+            best_d = d;
+            best = int(i);
         }
-        if (recovered) continue;
-        // Occlusion-aware coasting: a hidden track does not use up its attempts.
-        if (p_.coast_occluded && t.confirmed && t.coasted < p_.max_coast && occluded &&
-            occluded(t.predicted)) {
-            t.coasting = true;
-            ++t.coasted;
-            continue;
-        }
-        t.coasting = false;
-        ++t.missed;
     }
-    // Elimination: unconfirmed tracks that can no longer reach the threshold, lost tracks.
-    delete_eliminated();
-    // Track creation: a person object no track took (and no track already sits on).
-    for (int oi : persons) {
-        if (used[size_t(oi)]) continue;
+    if (best < 0) return false;
+    recover_update(t, objects[size_t(best)]);
+    m.take(size_t(best), t.id);
+    return true;
+}
+
+void Tracker::coast_or_miss(Track& t, const OcclusionQuery& occluded) const {
+    // Occlusion-aware coasting: a hidden track does not use up its attempts.
+    if (p_.coast_occluded && t.confirmed && t.coasted < p_.max_coast && occluded &&
+        occluded(t.predicted)) {
+        t.coasting = true;
+        ++t.coasted;
+        return;
+    }
+    t.coasting = false;
+    ++t.missed;
+}
+
+void Tracker::create_tracks(const std::vector<Object>& objects, ScanMatch& m) {
+    // A person object no track took (and no track already sits on) starts a track.
+    for (int oi : m.persons) {
+        if (m.used[size_t(oi)]) continue;
         const Object& o = objects[size_t(oi)];
-        bool near_track = false;
-        for (const auto& t : tracks_)
-            if (ground_distance(t.centre, o.centroid) <= gate_for(t)) near_track = true;
-        if (near_track) continue;
+        const bool taken = std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& t) {
+            return ground_distance(t.centre, o.centroid) <= gate_for(t);
+        });
+        if (taken) continue;
         Track t;
         t.id = t.birth_id = next_id_++;
         t.scans = 1;
@@ -339,11 +371,10 @@ void Tracker::update(const std::vector<Object>& objects, const OcclusionQuery& o
         person_update(t, o);
         t.shift.setZero();
         t.history.back().shift.setZero();
-        confirm_if_due(t);
-        if (object_track) (*object_track)[size_t(oi)] = t.id;
+        confirm_if_due(t, m);
+        if (m.object_track) (*m.object_track)[size_t(oi)] = t.id;
         tracks_.push_back(std::move(t));
     }
-    revive_confirmed(confirmed_now, object_track);
 }
 
 std::vector<RoiSphere> Tracker::predicted_rois() const {
@@ -352,7 +383,7 @@ std::vector<RoiSphere> Tracker::predicted_rois() const {
     for (const auto& t : tracks_) {
         RoiSphere s;
         s.radius = p_.roi_radius_m;
-        if (p_.prediction == "kalman") {
+        if (p_.prediction == Prediction::Kalman) {
             const float dt = extrapolating(t) ? period_ : 0.f;
             s.centre = Eigen::Vector3f(t.kf_x(0) + t.kf_x(2) * dt, t.kf_x(1) + t.kf_x(3) * dt,
                                        t.centre.z());
@@ -374,7 +405,7 @@ TrackOutput Tracker::to_output(const Track& t) const {
     Eigen::Vector2f pos = t.centre.head<2>();
     if (p_.report_predicted && since_match(t) > 0) pos = t.predicted.head<2>();
     Eigen::Vector2f vel = velocity_per_scan(t) / period_;
-    if (p_.prediction == "kalman") {
+    if (p_.prediction == Prediction::Kalman) {
         pos = t.kf_x.head<2>();
         vel = t.kf_x.tail<2>();
     }

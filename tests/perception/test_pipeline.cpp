@@ -203,5 +203,5 @@ TEST_CASE("reset forgets the model and presets are named", "[perception][pipelin
     const FrameResult r = pipe.process(office_scan({}, 1));
     CHECK(r.timings.background_build > 0);  // a new model was created
     CHECK_THROWS_AS(preset_params("nonsense"), std::invalid_argument);
-    CHECK(preset_params("paper").tracker.assignment == "gnn");
+    CHECK(preset_params("paper").tracker.assignment == Assignment::Gnn);
 }

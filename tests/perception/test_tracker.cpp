@@ -44,7 +44,7 @@ TEST_CASE("a track is confirmed after 3 consecutive person classifications",
     // Scans 1 and 2 leave it tentative (reported only on request); scan 3 confirms it. With the
     // paper's last-shift prediction it is reported exactly at its centroid, at 1 m/s.
     TrackerParams p;
-    p.prediction = "shift";
+    p.prediction = Prediction::Shift;
     Tracker tr(p, 0.1f);
     for (int i = 0; i < 2; ++i) {
         tr.update({person_at(3.f + 0.1f * i, 0.f)}, kNothingHidden);
@@ -158,7 +158,8 @@ TEST_CASE("track ids are never reused, not even after reset", "[perception][trac
 
 TEST_CASE("two crossing persons keep their ids", "[perception][tracker]") {
     // Persons 1 m apart walking towards each other in y, passing at 0.4 m in x.
-    for (const char* assignment : {"gnn", "hungarian"}) {
+    for (const auto& [assignment, name] : assignment_names()) {
+        INFO(name);
         TrackerParams p;
         p.assignment = assignment;
         Tracker tr(p, 0.1f);
@@ -193,7 +194,7 @@ TEST_CASE("Hungarian assignment beats greedy where greedy is locally wrong",
 TEST_CASE("prediction options follow a constant-velocity walker through misses",
           "[perception][tracker]") {
     // After 5 scans at 1 m/s and 4 missed scans, each option predicts the walker's position.
-    for (const char* pred : {"shift", "history", "kalman"}) {
+    for (const auto& [pred, name] : prediction_names()) {
         TrackerParams p;
         p.prediction = pred;
         p.gate_grows_with_missed = true;
@@ -201,7 +202,7 @@ TEST_CASE("prediction options follow a constant-velocity walker through misses",
         walk_then_vanish(tr, 6, 4);
         const auto rois = tr.predicted_rois();
         REQUIRE(rois.size() == 1);
-        INFO(pred);
+        INFO(name);
         CHECK(rois[0].centre.x() == Approx(3.0f).margin(0.12));
         // The walker reappears where predicted and is matched, not re-created.
         tr.update({person_at(3.0f, 0.f)}, kNothingHidden);
@@ -239,7 +240,7 @@ TEST_CASE("a track missed for more than report_missed scans is reported coasting
     // paper preset (-1) reports every live confirmed track as confirmed at its last centre.
     for (int report_missed : {2, -1}) {
         TrackerParams p;
-        p.prediction = "shift";  // exact positions: the Kalman filter smooths them
+        p.prediction = Prediction::Shift;  // exact positions: the Kalman filter smooths them
         p.report_missed = report_missed;
         p.report_predicted = report_missed >= 0;
         Tracker tr(p, 0.1f);
@@ -263,7 +264,7 @@ TEST_CASE("a prediction extrapolates the velocity for at most max_extrapolate_s"
     // cap at 1 s it stops 1 m on (an unseen person may have stopped as likely as walked on).
     for (float cap : {0.f, 1.f}) {
         TrackerParams p;
-        p.prediction = "shift";
+        p.prediction = Prediction::Shift;
         p.max_extrapolate_s = cap;
         p.coast_occluded = false;
         Tracker tr(p, 0.1f);
@@ -277,7 +278,7 @@ TEST_CASE("a prediction extrapolates the velocity for at most max_extrapolate_s"
     // scans is a little under 1 m/s, hence the margin).
     for (float cap : {0.f, 1.f}) {
         TrackerParams p;
-        p.prediction = "kalman";
+        p.prediction = Prediction::Kalman;
         p.max_extrapolate_s = cap;
         p.coast_occluded = false;
         Tracker tr(p, 0.1f);
@@ -407,7 +408,7 @@ TEST_CASE("a track missed for a scan takes the person back where it last saw the
     // can start on them either, since the old one sits there: the person is not tracked.
     for (bool last_seen : {true, false}) {
         TrackerParams p;
-        p.prediction = "shift";
+        p.prediction = Prediction::Shift;
         p.gate_grows_with_missed = false;
         p.match_last_seen = last_seen;
         Tracker tr(p, 0.1f);

@@ -2,9 +2,42 @@
 // Field names are the keys of the `pipeline:` YAML section (e.g. pipeline.voxel.radius); keep them.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace persontrack::perception {
+
+// Where a track is expected next: its last shift per scan (the thesis), a least-squares fit over
+// its kept states, or a constant-velocity Kalman filter.
+enum class Prediction { Shift, History, Kalman };
+// Tracks to person objects: greedy global nearest neighbour (the thesis) or optimal (Hungarian).
+enum class Assignment { Gnn, Hungarian };
+
+// One enum <-> name table per option (params.cpp): the names are the config's values.
+template <typename E>
+using NameTable = std::vector<std::pair<E, const char*>>;
+const NameTable<Prediction>& prediction_names();
+const NameTable<Assignment>& assignment_names();
+
+template <typename E>
+const char* to_string(const NameTable<E>& table, E value) {
+    for (const auto& [v, name] : table)
+        if (v == value) return name;
+    return "unknown";
+}
+template <typename E>
+std::optional<E> from_string(const NameTable<E>& table, const std::string& name) {
+    for (const auto& [v, n] : table)
+        if (name == n) return v;
+    return std::nullopt;
+}
+// The table of an option's enum type, for generic code: names_of(E{}).
+inline const NameTable<Prediction>& names_of(Prediction) { return prediction_names(); }
+inline const NameTable<Assignment>& names_of(Assignment) { return assignment_names(); }
+inline const char* to_string(Prediction v) { return to_string(prediction_names(), v); }
+inline const char* to_string(Assignment v) { return to_string(assignment_names(), v); }
 
 struct VoxelParams {
     float radius = 0.2f;     // m, r: a voxel holds points within r of its search point (<= 2r)
@@ -103,8 +136,8 @@ struct TrackerParams {
     // Kalman prediction, hungarian assignment, growing gate, recovery moving the centre, occlusion
     // coasting. The prediction is "shift" (last shift), "history" (fit over kept states) or
     // "kalman"; the assignment is "gnn" or "hungarian".
-    std::string prediction = "kalman";
-    std::string assignment = "hungarian";
+    Prediction prediction = Prediction::Kalman;
+    Assignment assignment = Assignment::Hungarian;
     bool gate_grows_with_missed = true;  // gate scales with (missed + 1), capped at 3x
     bool recover_updates_centre = true;  // a recovered object also moves the track (damped)
     bool coast_occluded = true;      // a missed track hidden behind something closer does not age

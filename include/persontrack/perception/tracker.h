@@ -97,6 +97,21 @@ private:
     void recover_update(Track& t, const Object& o);
     bool loosely_person(const Object& o) const;
     TrackOutput to_output(const Track& t) const;
+    // The steps of update(), in order.
+    struct ScanMatch;
+    struct Costs {  // tracks x persons, row-major; gated-out pairs are infinite
+        std::vector<float> cost;
+        int rows = 0, cols = 0;
+        float max_gate = 0;
+    };
+    Costs costs(const std::vector<Object>& objects, const std::vector<int>& persons) const;
+    std::vector<int> assign(const Costs& c) const;  // per track: index in persons, or -1
+    void update_matched(const std::vector<Object>& objects, const std::vector<int>& match,
+                        ScanMatch& m);
+    bool recover(Track& t, const std::vector<Object>& objects, ScanMatch& m);
+    void coast_or_miss(Track& t, const OcclusionQuery& occluded) const;
+    void create_tracks(const std::vector<Object>& objects, ScanMatch& m);
+    void confirm_if_due(Track& t, ScanMatch& m) const;
     bool eliminated(const Track& t) const;
     void delete_eliminated();  // lost confirmed tracks are kept in lost_ to be revived
     // Tracks confirmed this scan (by id) that revive a lost track take its id.
