@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "daemon_state.h"
+#include "persontrack/numeric.h"
 
 namespace persontrack::daemon {
 
@@ -28,12 +29,7 @@ std::string daemon_status_line(const StatusInputs& inputs);
 class Window {
 public:
     void add(double v) { values_.push_back(v); }
-    double median() const {
-        if (values_.empty()) return 0;
-        std::vector<double> v = values_;
-        std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-        return v[v.size() / 2];
-    }
+    double median() const { return persontrack::median(values_); }
     double max() const {
         return values_.empty() ? 0 : *std::max_element(values_.begin(), values_.end());
     }

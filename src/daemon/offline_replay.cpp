@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "persontrack/exit_codes.h"
+#include "persontrack/numeric.h"
 #include "persontrack/ouster/metadata.h"
 #include "scan_tracker.h"
 
@@ -61,13 +62,6 @@ ouster::SensorInfo load_info(const std::string& meta) {
     } catch (const std::exception& e) {
         throw ReplayError(meta + ": " + e.what(), kExitDataErr);
     }
-}
-
-double median(std::vector<double> v) {
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    const size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 // The capture and its description, checked before anything runs.

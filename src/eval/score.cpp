@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "persontrack/eval/metrics.h"
+#include "persontrack/numeric.h"
 #include "persontrack/perception/assignment.h"
 
 namespace persontrack::eval {
@@ -245,12 +246,10 @@ void summarise(Carry& k, Metrics& m) {
     for (int64_t id : k.all_tracks)
         if (!k.person_tracks.count(id)) ++m.false_track_ids;
     for (auto& [id, ps] : k.persons) m.persons.push_back(ps);
-    std::vector<double>& lat = k.latencies;
+    const std::vector<double>& lat = k.latencies;
     if (!lat.empty()) {
-        std::sort(lat.begin(), lat.end());
-        const size_t n = lat.size();
-        m.latency_median_ms = n % 2 ? lat[n / 2] : 0.5 * (lat[n / 2 - 1] + lat[n / 2]);
-        m.latency_max_ms = lat.back();
+        m.latency_median_ms = median(lat);
+        m.latency_max_ms = *std::max_element(lat.begin(), lat.end());
     }
 }
 

@@ -3,11 +3,12 @@
 
 #include <cmath>
 
+#include "persontrack/numeric.h"
+
 namespace persontrack::ouster {
 
 namespace {
 constexpr double kRangeUnit = 0.001;  // metres per range count (mm)
-constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
 XYZLut make_xyz_lut(const SensorInfo& info) {
@@ -26,14 +27,14 @@ XYZLut make_xyz_lut(const SensorInfo& info) {
     // The SDK uses the x/z norm of the beam offset only when there is a z component.
     const double beam_dist_mm = bz != 0.0 ? std::sqrt(bx * bx + bz * bz) : bx;
     const Mat4& t = info.lidar_to_sensor_transform;
-    const double azimuth_radians = 2.0 * kPi / w;
+    const double azimuth_radians = 2.0 * kPi<double> / w;
 
     for (int u = 0; u < h; ++u) {
-        const double azimuth = -info.beam_azimuth_angles[u] * kPi / 180.0;
-        const double altitude = info.beam_altitude_angles[u] * kPi / 180.0;
+        const double azimuth = -info.beam_azimuth_angles[u] * kPi<double> / 180.0;
+        const double altitude = info.beam_altitude_angles[u] * kPi<double> / 180.0;
         const double cos_alt = std::cos(altitude), sin_alt = std::sin(altitude);
         for (int v = 0; v < w; ++v) {
-            const double encoder = 2.0 * kPi - v * azimuth_radians;
+            const double encoder = 2.0 * kPi<double> - v * azimuth_radians;
             const double d[3] = {std::cos(encoder + azimuth) * cos_alt,
                                  std::sin(encoder + azimuth) * cos_alt, sin_alt};
             const double o[3] = {std::cos(encoder) * bx - d[0] * beam_dist_mm,

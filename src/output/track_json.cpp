@@ -20,23 +20,10 @@ double round_to(double v, double scale) {
 double r3(double v) { return round_to(v, 1000.0); }
 double r2(double v) { return round_to(v, 100.0); }
 
-// The stream's state names are part of the wire contract, so they are spelled here.
-const char* state_name(perception::TrackState s) {
-    switch (s) {
-        case perception::TrackState::Tentative:
-            return "tentative";
-        case perception::TrackState::Confirmed:
-            return "confirmed";
-        case perception::TrackState::Coasting:
-            return "coasting";
-    }
-    return "unknown";
-}
-
 Json track_object(const perception::TrackOutput& t) {
     Json o;
     o["id"] = t.id;
-    o["state"] = state_name(t.state);
+    o["state"] = perception::to_string(t.state);  // the wire names (frame_result.cpp)
     o["x"] = r3(t.x);
     o["y"] = r3(t.y);
     o["z"] = r3(t.z);

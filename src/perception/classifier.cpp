@@ -5,18 +5,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "persontrack/numeric.h"
+#include "persontrack/perception/scan_geometry.h"
+
 namespace persontrack::perception {
 
 namespace {
-constexpr float kPi = 3.14159265358979f;
 // A box corner shows two faces of at least 4 voxels each; fewer voxels at right angles are as
 // likely a narrow body's front and side (a person half hidden by a door jamb).
 constexpr int kMinCornerVoxels = 8;
-float wrap(float a) {
-    while (a > kPi) a -= 2 * kPi;
-    while (a < -kPi) a += 2 * kPi;
-    return a;
-}
 }  // namespace
 
 int shape_vote(const Object& o, const ClassifierParams& p, const GroundContext& g) {
@@ -109,8 +106,8 @@ int normals_vote(const Object& o, const VoxelSet& set, const ClassifierParams& p
 
 bool in_shadow_of(const Object& o, const Object& occ, const ClassifierParams& p) {
     if (o.range_min <= occ.range_max) return false;  // not behind it
-    const float margin = p.shadow_margin_deg * kPi / 180.f;
-    const float d = wrap(o.az_centre - occ.az_centre);
+    const float margin = p.shadow_margin_deg * kPi<float> / 180.f;
+    const float d = wrap_angle(o.az_centre - occ.az_centre);
     const float o_lo = d - o.az_half, o_hi = d + o.az_half;
     const float s_lo = -occ.az_half - margin, s_hi = occ.az_half + margin;
     const float overlap = std::min(o_hi, s_hi) - std::max(o_lo, s_lo);

@@ -1,4 +1,4 @@
-// Names of track states as they appear in the JSON stream.
+// Names of track states as they appear in the JSON stream (part of its contract: keep them).
 #include "persontrack/perception/frame_result.h"
 
 namespace persontrack::perception {

@@ -4,17 +4,24 @@
 #include <algorithm>
 #include <cmath>
 
+#include "persontrack/numeric.h"
+
 namespace persontrack::perception {
 
 namespace {
-constexpr float kPi = 3.14159265358979f;
 constexpr float kAngleMargin = 0.002f;  // rad: residual beam azimuth error after destaggering
 constexpr float kOffsetMargin = 0.06f;  // m: twice the beam origin offset (points are off the ray)
 }  // namespace
 
+float wrap_angle(float a) {
+    while (a > kPi<float>) a -= 2 * kPi<float>;
+    while (a < -kPi<float>) a += 2 * kPi<float>;
+    return a;
+}
+
 float cone_half_angle(float radius, float dist) {
     const float rr = radius + kOffsetMargin;
-    if (dist <= rr) return kPi;
+    if (dist <= rr) return kPi<float>;
     return std::asin(rr / dist) + kAngleMargin;
 }
 
@@ -37,7 +44,7 @@ void ScanGeometry::rows_within(float el, float half, int& r0, int& r1) const {
 
 int ScanGeometry::col_half_window(float half, float el) const {
     const float ce = std::cos(std::fabs(el));
-    if (half >= kPi / 2 || ce <= 0.f) return w / 2;
+    if (half >= kPi<float> / 2 || ce <= 0.f) return w / 2;
     const float s = std::sin(half) / ce;  // widest azimuth deviation inside the cone
     if (s >= 1.f) return w / 2;
     const float az = std::asin(s) + 2 * az_slack;
@@ -62,13 +69,13 @@ ScanGeometry make_scan_geometry(const ScanPoints& scan) {
     for (int r = 1; r < scan.h; ++r)
         g.max_row_step = std::max(g.max_row_step, std::fabs(g.altitude[r] - g.altitude[r - 1]));
     if (scan.h == 1) g.max_row_step = 0.03f;
-    g.col_step = 2 * kPi / w;
+    g.col_step = 2 * kPi<float> / w;
     const size_t mid = size_t(scan.h / 2) * w;
     g.az0 = std::atan2(scan.dir_y[mid], scan.dir_x[mid]);
     const float az1 = std::atan2(scan.dir_y[mid + 1], scan.dir_x[mid + 1]);
     float d = az1 - g.az0;
-    if (d > kPi) d -= 2 * kPi;
-    if (d < -kPi) d += 2 * kPi;
+    if (d > kPi<float>) d -= 2 * kPi<float>;
+    if (d < -kPi<float>) d += 2 * kPi<float>;
     g.az_sign = d >= 0 ? 1.f : -1.f;
     // Destaggering aligns columns only to the pixel shift; beams keep a residual azimuth offset.
     for (int r = 0; r < scan.h; ++r)
@@ -76,7 +83,7 @@ ScanGeometry make_scan_geometry(const ScanPoints& scan) {
             const size_t p = size_t(r) * w + c;
             const float az = std::atan2(scan.dir_y[p], scan.dir_x[p]);
             float e = az - (g.az0 + g.az_sign * g.col_step * c);
-            e = std::fmod(e + 3 * kPi, 2 * kPi) - kPi;
+            e = std::fmod(e + 3 * kPi<float>, 2 * kPi<float>) - kPi<float>;
             g.az_slack = std::max(g.az_slack, std::fabs(e));
         }
     g.az_slack = std::min(g.az_slack, 0.1f);

@@ -8,13 +8,13 @@
 #include <limits>
 #include <numeric>
 
+#include "persontrack/numeric.h"
 #include "persontrack/perception/object_split.h"
+#include "persontrack/perception/scan_geometry.h"
 
 namespace persontrack::perception {
 
 namespace {
-
-constexpr float kPi = 3.14159265358979f;
 
 struct UnionFind {
     std::vector<int> parent;
@@ -29,12 +29,6 @@ struct UnionFind {
         if (a != b) parent[std::max(a, b)] = std::min(a, b);
     }
 };
-
-float wrap(float a) {
-    while (a > kPi) a -= 2 * kPi;
-    while (a < -kPi) a += 2 * kPi;
-    return a;
-}
 
 }  // namespace
 
@@ -163,12 +157,12 @@ void describe_object(const ScanPoints& scan, const VoxelSet& set, Object& obj) {
             obj.el_max = std::max(obj.el_max, el);
             obj.row_min = std::min(obj.row_min, p / std::max(scan.w, 1));
             obj.row_max = std::max(obj.row_max, p / std::max(scan.w, 1));
-            const float da = wrap(std::atan2(scan.y[p], scan.x[p]) - az_c);
+            const float da = wrap_angle(std::atan2(scan.y[p], scan.x[p]) - az_c);
             az_lo = std::min(az_lo, da);
             az_hi = std::max(az_hi, da);
         }
     }
-    obj.az_centre = wrap(az_c + 0.5f * (az_lo + az_hi));
+    obj.az_centre = wrap_angle(az_c + 0.5f * (az_lo + az_hi));
     obj.az_half = 0.5f * (az_hi - az_lo);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2f> es(cov);
     const Eigen::Vector2f major = es.eigenvectors().col(1), minor = es.eigenvectors().col(0);

@@ -36,6 +36,9 @@ ScanGeometry make_scan_geometry(const ScanPoints& scan);
 bool hidden_behind_closer(const ScanPoints& scan, const ScanGeometry& geom,
                           const Eigen::Vector3f& c, float min_range);
 
+// The angle a (rad) in [-pi, pi].
+float wrap_angle(float a);
+
 // Angular radius (rad) of a sphere of `radius` seen from distance `dist`, plus a safety margin.
 float cone_half_angle(float radius, float dist);
 
