@@ -62,196 +62,211 @@ pipeline:
   # lidar_mode (0.1 at 10 Hz, 0.05 at 20 Hz).
   # frame_period_s: 0.1
   # Every value below is the "default" preset's; they are commented out so that the
-  # preset chooses them. Uncomment a line to override that one value.
-  # (Written by tools/gen-config-pipeline from params.h.)
+  # preset chooses them. Uncomment a line to override that one value. (Written by
+  # tools/gen-config-pipeline from the settings table, src/perception/settings.cpp.)
   voxel:
-    # m, r: a voxel holds points within r of its search point (<= 2r)
+    # r: a voxel holds the points within r of its search point (so it spans at most 2r) (m; 0 <
+    # x <= 5)
     # radius: 0.2
-    # points, minimum density of a moving voxel (Alg. 2)
+    # Minimum density of a moving voxel (Alg. 2) (points; 0 <= x <= 1000000)
     # min_points: 3
-    # m, returns closer than this (sensor mount, dust) are ignored
+    # Returns closer than this (sensor mount, dust) are ignored (m; 0 <= x <= 1000)
     # min_range: 0.3
-    # |n_z| above this (near the floor) marks a ground voxel
+    # |n_z| above this (near the floor) marks a ground voxel (0 <= x <= 1)
     # ground_normal_z: 0.9
-    # m above the estimated floor within which flat voxels are ground
+    # Height above the estimated floor within which flat voxels are ground (m; 0 <= x <= 1000)
     # ground_max_height: 0.3
-    # m above the floor where any voxel is ground (noisy normals)
+    # Height above the floor where any voxel is ground (noisy normals) (m; 0 <= x <= 1000)
     # floor_band: 0.06
   background:
-    # scans after the first that refine the model (4.2.1)
+    # Scans after the first that refine the model (4.2.1) (scans; 0 <= x <= 1000000)
     # calibration_scans: 4
-    # points within radius_factor * r of a background voxel centre are static
+    # Points within radius_factor * r of a background voxel centre are static (0 <= x <= 1000)
     # radius_factor: 2.0
-    # drop background voxels that the sensor now sees through
+    # Drop background voxels that the sensor now sees through (paper: false)
     # retire_see_through: true
-    # m, range beyond a voxel's own range that counts as seen-through
+    # Range beyond a voxel's own range that counts as seen-through (m; 0 <= x <= 1000)
     # see_through_margin: 0.4
-    # share of a voxel's pixels seen through in one scan
+    # Share of a voxel's pixels seen through in one scan (0 <= x <= 1)
     # see_through_share: 0.6
-    # consecutive seen-through scans before the voxel is retired
+    # Consecutive seen-through scans before the voxel is retired (scans; 0 <= x <= 1000000)
     # retire_scans: 5
-    # scans a moving voxel must stay put (no track near) to join the model, e.g. a wall revealed
-    # from a start-up shadow; 0 = never
+    # Scans a moving voxel must stay put (no track near) to join the model, e.g. a wall revealed
+    # from a start-up shadow; 0 = never (scans; 0 <= x <= 1000000; paper: 0)
     # absorb_static_scans: 10
-    # m, range change per scan still counted as "put"
+    # Range change per scan still counted as "put" (m; 0 <= x <= 1000)
     # absorb_tolerance: 0.05
     # A track born after the model is ready that stays within unmoved_radius of its birthplace
-    # this long is a revealed surface, not a person: its object joins the model. 0 = never.
+    # this long is a revealed surface, not a person: its object joins the model. 0 = never (s; 0
+    # <= x <= 1000000; paper: 0.0)
     # absorb_unmoved_track_s: 2.0
-    # m
+    # The radius of absorb_unmoved_track_s (m; 0 <= x <= 1000)
     # unmoved_radius: 0.3
     # Persons walk into view: a track born after start-up is not reported before it has moved
     # hold_unmoved_radius from where it appeared (a revealed corner's centroid jitters less: up
-    # to ~0.2 m when persons pass in front of it; a walker is past that when confirmed).
+    # to ~0.2 m when persons pass in front of it; a walker is past that when confirmed) (paper:
+    # false)
     # hold_unmoved_new_tracks: true
-    # m
+    # The radius of hold_unmoved_new_tracks (m; 0 <= x <= 1000)
     # hold_unmoved_radius: 0.2
   segmentation:
-    # m added to w_D (eq. 4.1) so voxels separated by one beam gap link
+    # Added to w_D (eq. 4.1) so voxels separated by one beam gap link (m; 0 <= x <= 1000)
     # link_margin: 0.1
-    # beam spacings at the voxel's range also added to w_D
+    # Beam spacings at the voxel's range also added to w_D (beam spacings; 0 <= x <= 1000)
     # link_gap_beams: 1.3
-    # m, cap of that beam-gap allowance (far, sparse voxels)
+    # Cap of that beam-gap allowance (far, sparse voxels) (m; 0 <= x <= 1000)
     # link_max_gap: 0.4
-    # signal counts, floor of sqrt(w_I) (single-point voxels)
+    # Floor of sqrt(w_I) (single-point voxels) (signal counts; 0 <= x <= 1000)
     # intensity_min_sigma: 8.0
-    # reflectivity units, floor of sqrt(w_R)
+    # Floor of sqrt(w_R) (reflectivity units; 0 <= x <= 1000)
     # reflectivity_min_sigma: 4.0
-    # apply eq. 4.2
+    # Apply eq. 4.2
     # use_intensity: true
-    # apply eq. 4.3
+    # Apply eq. 4.3
     # use_reflectivity: true
-    # Persons side by side chain into one object; split it into one object per head.
+    # Persons side by side chain into one object; split it into one object per head (paper:
+    # false)
     # split_persons: true
-    # m, only objects wider than one person are split
+    # Only objects wider than one person are split (m; 0 <= x <= 1000)
     # split_min_width: 0.7
-    # m, and with a body's depth (walls have none)
+    # And only those with a body's depth (walls have none) (m; 0 <= x <= 1000)
     # split_min_length: 0.1
-    # m below the object's top where heads are looked for
+    # Depth below the object's top where heads are looked for (m; 0 <= x <= 1000)
     # split_head_band: 0.45
-    # m, closest two heads
+    # Closest two heads (m; 0 <= x <= 1000)
     # split_head_separation: 0.3
-    # m the top heights must dip between two heads
+    # How far the top heights must dip between two heads (m; 0 <= x <= 1000)
     # split_head_dip: 0.2
     # A person against a desk or beside a cart chains into one object too long for a person; an
-    # object that is no person gives up the column around its top if the rest is low.
+    # object that is no person gives up the column around its top if the rest is low (paper:
+    # false)
     # split_furniture: true
-    # m around the top's ground position
+    # Radius of that column around the top's ground position (m; 0 <= x <= 1000)
     # furniture_column_radius: 0.35
-    # m the top must rise above the rest of the object
+    # How far the top must rise above the rest of the object (m; 0 <= x <= 1000)
     # furniture_rise: 0.5
   classifier:
-    # m, tallest person
+    # Tallest person (m; 0 <= x <= 1000)
     # max_height: 2.3
-    # m, shortest upright person
+    # Shortest upright person (m; 0 <= x <= 1000; paper: 0.5)
     # min_height: 1.0
-    # m, the same for a person cut off by the field of view
+    # The same for a person cut off by the field of view (m; 0 <= x <= 1000)
     # min_height_clipped: 0.5
-    # m, arms fully extended
+    # Widest person (arms fully extended) (m; 0 <= x <= 1000)
     # max_width: 1.8
-    # m, the short horizontal side of a person
+    # The short horizontal side of a person (m; 0 <= x <= 1000)
     # max_length: 1.0
-    # width may exceed height at most by this factor
+    # Width may exceed height at most by this factor (0 <= x <= 1000)
     # max_aspect: 1.2
-    # points, objects smaller than this vote background by shape
+    # Objects smaller than this vote background by shape (points; 0 <= x <= 1000000)
     # min_points: 8
-    # m a person's lowest point may float above the lowest visible floor (0 = no check): lamps,
-    # shelves, treetops are no persons
+    # How far a person's lowest point may float above the lowest visible floor (0 = no check):
+    # lamps, shelves, treetops are no persons (m; 0 <= x <= 1000; paper: 0.0)
     # max_floor_gap: 0.6
-    # mean |n_x| or |n_y| share above this votes background
+    # Mean |n_x| or |n_y| share above this votes background (0 <= x <= 1)
     # normals_share: 0.72
-    # measure the share along the object's own wall axis
+    # Measure the share along the object's own wall axis (paper: false)
     # normals_rotation_invariant: true
     # With rotation invariance a coherent-normal object is a wall only if it is also flat: the
-    # RMS of its voxel means off their best plane is below both of these (0 disables one). m,
-    # absolute
+    # RMS of its voxel means off their best plane is below this and wall_flatness (0 disables
+    # one) (m; 0 <= x <= 1000)
     # wall_plane_rms: 0.05
-    # relative to the object's width (a person is ~0.03)
+    # The same relative to the object's width (a person is ~0.03) (0 <= x <= 1000)
     # wall_flatness: 0.012
-    # run the shadow voter
+    # Run the shadow voter
     # shadow: true
-    # share of an object's azimuth span inside a closer object's shadow
+    # Share of an object's azimuth span inside a closer object's shadow (0 <= x <= 1000)
     # shadow_overlap: 0.5
-    # deg widening the occluder's angular span
+    # Widening of the occluder's angular span (deg; 0 <= x <= 1000)
     # shadow_margin_deg: 1.0
-    # Vote weights. Shadow at half: a person half hidden behind another still counts when shape
-    # says person and normals do not object (the paper weighs all three alike).
+    # Weight of the shape vote (0 <= x <= 1000)
     # shape_weight: 1.0
+    # Weight of the normals vote (0 <= x <= 1000)
     # normals_weight: 1.0
+    # Weight of the shadow vote. At half, a person half hidden behind another still counts when
+    # shape says person and normals do not object (the paper weighs all three alike) (0 <= x <=
+    # 1000; paper: 1.0)
     # shadow_weight: 0.5
   tracker:
-    # Track Threshold: consecutive person classifications to confirm
+    # Track Threshold: consecutive person classifications to confirm (scans; 1 <= x <= 1000000)
     # confirm_hits: 3
-    # scans a tentative track may take to reach it, then dropped
+    # Scans a tentative track may take to reach it, then dropped (scans; 1 <= x <= 1000000)
     # confirm_window: 3
-    # m, max inter-scan translation at 10 Hz, scaled by frame period
+    # Max inter-scan translation at 10 Hz, scaled by frame period (m; 0 < x <= 100)
     # gate_m: 0.5
-    # scans without a person match before a track is deleted
+    # Scans without a person match before a track is deleted (scans; 0 <= x <= 1000000)
     # max_missed: 20
-    # past states kept per track
+    # Past states kept per track (1 <= x <= 1000000)
     # history: 30
-    # m, gate around the constant-velocity prediction (Alg. 3)
+    # Gate around the constant-velocity prediction (Alg. 3) (m; 0 <= x <= 1000)
     # recover_gate_m: 0.5
-    # m, sphere around each predicted centre fed to movement detection
+    # Sphere around each predicted centre fed to movement detection (m; 0 <= x <= 1000)
     # roi_radius_m: 0.8
-    # Looser person conditions of recover by distance (Alg. 3, line 6). m
+    # Looser person conditions of recover by distance (Alg. 3, line 6): tallest (m; 0 <= x <=
+    # 1000)
     # recover_max_height: 2.4
-    # m
+    # ... widest (m; 0 <= x <= 1000)
     # recover_max_width: 2.0
-    # m
+    # ... longest (m; 0 <= x <= 1000)
     # recover_max_length: 1.5
-    # m
+    # ... shortest (m; 0 <= x <= 1000)
     # recover_min_height: 0.3
+    # ... fewest points (points; 0 <= x <= 1000000)
     # recover_min_points: 5
-    # Future-work options (thesis ch. 6), named; "paper" preset keeps the method as written.
-    # Defaults (measured best over the suite, tools/scenarios/RESULTS.md): constant-velocity
-    # Kalman prediction, hungarian assignment, growing gate, recovery moving the centre,
-    # occlusion coasting. The prediction is "shift" (last shift), "history" (fit over kept
-    # states) or "kalman"; the assignment is "gnn" or "hungarian".
+    # Where a track is expected next (thesis ch. 6 future work): shift (last shift per scan, the
+    # paper), history (fit over the kept states) or kalman (constant-velocity Kalman filter,
+    # best measured, tools/scenarios/RESULTS.md) (shift, history, kalman; paper: shift)
     # prediction: kalman
+    # Tracks to persons: gnn (greedy nearest first, the paper) or hungarian (optimal) (gnn,
+    # hungarian; paper: gnn)
     # assignment: hungarian
-    # gate scales with (missed + 1), capped at 3x
+    # Gate scales with (missed + 1), capped at 3x (paper: false)
     # gate_grows_with_missed: true
-    # a recovered object also moves the track (damped)
+    # A recovered object also moves the track (damped) (paper: false)
     # recover_updates_centre: true
-    # a missed track hidden behind something closer does not age
+    # A missed track hidden behind something closer does not age (paper: false)
     # coast_occluded: true
-    # scans a hidden track may coast on top of max_missed
+    # Scans a hidden track may coast on top of max_missed (scans; 0 <= x <= 1000000)
     # max_coast: 30
-    # s of constant velocity a prediction adds at most; 0 = no cap
+    # Time of constant velocity a prediction adds at most; 0 = no cap (s; 0 <= x <= 1000000;
+    # paper: 0.0)
     # max_extrapolate_s: 2.0
     # A confirmed track missed for more scans than this is reported "coasting" (kept, but not
-    # seen now) instead of "confirmed"; -1 reports every live confirmed track as confirmed.
+    # seen now) instead of "confirmed"; -1 reports every live confirmed track as confirmed
+    # (scans; -1 <= x <= 1000000; paper: -1)
     # report_missed: 2
-    # a missed track is reported where it is predicted to be
+    # A missed track is reported where it is predicted to be (paper: false)
     # report_predicted: true
-    # m/s^2, process noise of the constant-velocity Kalman filter
+    # Process noise of the constant-velocity Kalman filter (m/s^2; 0 <= x <= 1000)
     # kalman_accel: 2.0
-    # m, measurement noise of a person centroid
+    # Measurement noise of a person centroid (m; 0 <= x <= 1000)
     # kalman_meas: 0.08
     # Re-identification: a track confirmed within revive_radius_m of where a lost track was last
     # seen, at most revive_s after it was deleted and within revive_height_m of its mean height,
-    # continues the lost track's id. 0 s turns it off.
+    # continues the lost track's id. 0 turns it off (s; 0 <= x <= 1000000; paper: 0.0)
     # revive_s: 15.0
+    # See revive_s (m; 0 <= x <= 1000)
     # revive_radius_m: 2.0
-    # 0 = any height
+    # See revive_s; 0 = any height (m; 0 <= x <= 1000)
     # revive_height_m: 0.2
     # A confirmed track unmatched this long (hidden where the person vanished) is revived like a
-    # lost one: the new track takes its id and it goes. 0 = only deleted tracks are revived.
+    # lost one: the new track takes its id and it goes. 0 = only deleted tracks are revived (s;
+    # 0 <= x <= 1000)
     # revive_stale_s: 2.0
     # Such a hidden track is revived farther than revive_radius_m when it was unseen long enough
-    # for a person walking at this speed to get there (behind the occluder, they walked on).
+    # for a person walking at this speed to get there (behind the occluder, they walked on)
+    # (m/s; 0 <= x <= 1000)
     # revive_speed_mps: 1.2
     # A track missed last scan also matches persons near where it was last seen, not only near
-    # its prediction: a hidden person may have stopped or turned back.
+    # its prediction: a hidden person may have stopped or turned back (paper: false)
     # match_last_seen: true
-  # also fill FrameResult::tentative
+  # Also report tentative tracks (FrameResult::tentative)
   # report_tentative: false
-  # ROIs add points in front of the background only
+  # ROIs add points in front of the background only (paper: false)
   # roi_skip_background_surface: true
-  # m a ROI point must lie in front of the background surface
+  # How far a ROI point must lie in front of the background surface (m; 0 <= x <= 1000)
   # roi_surface_margin: 0.15
-  # fill FrameResult::debug (objects, voxels, votes, point labels)
+  # Fill FrameResult::debug (objects, voxels, votes, point labels)
   # debug: false
 
 output:

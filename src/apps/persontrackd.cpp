@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "persontrack/daemon/config.h"
+#include "persontrack/daemon/config_doc.h"
 #include "persontrack/daemon/daemon.h"
 #include "persontrack/daemon/logging.h"
 #include "persontrack/exit_codes.h"
@@ -16,7 +17,7 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", PERSONTRACK_VERSION);
     std::string config_path, replay, rate = "1";
     std::vector<std::string> sets;
-    bool check = false, loop = false;
+    bool check = false, loop = false, settings = false, settings_yaml = false;
     app.add_option("-c,--config", config_path, "YAML config (see config/persontrack.yaml)");
     app.add_flag("--check-config", check,
                  "validate the config and load the metadata file (or --replay's X.json) as the "
@@ -26,11 +27,21 @@ int main(int argc, char** argv) {
     app.add_option("--rate", rate, "replay speed: a factor of capture time, or max")
         ->capture_default_str();
     app.add_flag("--loop", loop, "replay the capture over and over");
+    app.add_flag("--settings", settings,
+                 "list every pipeline.* key: default, paper preset's value, range, unit, meaning");
+    app.add_flag(
+        "--settings-yaml", settings_yaml,
+        "print the pipeline reference of config/persontrack.yaml (tools/gen-config-pipeline)");
+    app.footer("Every pipeline setting, its default and meaning: persontrackd --settings");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         const int rc = app.exit(e);
         return rc == 0 ? 0 : persontrack::kExitUsage;
+    }
+    if (settings || settings_yaml) {
+        std::cout << (settings ? pd::pipeline_settings_help() : pd::pipeline_settings_yaml());
+        return 0;
     }
 
     pd::DaemonOptions options;

@@ -73,7 +73,8 @@ Setter enum_key(Get get, const perception::NameTable<E>& names) {
     };
 }
 
-// pipeline.* (config_pipeline_keys.cpp, mirrors perception/params.h) and everything else.
+// pipeline.* (config_pipeline_keys.cpp, from the settings table perception/settings.h) and
+// everything else.
 std::vector<Key> pipeline_keys();
 std::vector<Key> daemon_keys();
 std::vector<Key> sensor_configure_keys();  // config_sensor_configure_keys.cpp

@@ -174,7 +174,9 @@ void add_replay(CLI::App& app, int& exit_code) {
         ->default_str("max");
     cmd->add_option("--out", c->out, "TRACKS lines to this file ('-': stdout)")->default_str("-");
     cmd->add_option("--preset", c->preset, "Pipeline preset: default or paper");
-    cmd->add_option("--set", c->sets, "Override one pipeline key: pipeline.key=value");
+    cmd->add_option("--set", c->sets,
+                    "Override one pipeline key: pipeline.key=value (persontrackd --settings lists "
+                    "them)");
     cmd->add_option("--config", c->config, "Take the pipeline section of this daemon config");
     cmd->add_flag("--virtual-clock", c->virtual_clock,
                   "With --rate: skip frames as in real time, without waiting");
