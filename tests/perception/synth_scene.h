@@ -8,11 +8,12 @@
 #include <random>
 #include <vector>
 
+#include "persontrack/numeric.h"
 #include "persontrack/perception/scan_points.h"
 
 namespace pt_synth {
 
-constexpr float kPi = 3.14159265358979f;
+constexpr float kPi = persontrack::kPi<float>;  // the shared constant, as a float
 
 struct Prim {
     enum Kind { Box, Cylinder, Sphere } kind = Box;
