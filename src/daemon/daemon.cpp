@@ -258,7 +258,7 @@ DaemonSnapshot Daemon::snapshot() const {
     const uint64_t cols = s.info.columns_per_packet > 0 ? s.info.columns_per_packet : 16;
     d.lost_packets = (in.batcher.lost_columns + cols - 1) / cols;
     d.late_packets = in.batcher.late_packets;
-    d.bad_packets = in.batcher.wrong_size + in.batcher.bad_crc;
+    d.bad_packets = ouster::bad_packets(in.batcher);
     d.frames_processed = s.frames_processed;
     d.clients = s.tcp ? s.tcp->counters().clients.load() : 0;
     d.replay_done = s.replay_done;

@@ -92,14 +92,13 @@ void Daemon::State::start_input() {
 }
 
 void Daemon::State::on_imu(const uint8_t* data, size_t size) {
-    const bool ok = ouster::parse_imu_packet(data, size).has_value();
+    const bool ok = ouster::imu_packet_plausible(data, size);
     std::lock_guard<std::mutex> lock(input_mutex);
     ++(ok ? input.imu_packets : input.imu_bad);
 }
 
 void Daemon::State::on_lidar(const uint8_t* data, size_t size, uint64_t rx_ns) {
     last_packet_ns = steady_ns();
-    ouster::note_packet(mode_check, batcher->format(), data, size);
     const bool tracing = spdlog::should_log(spdlog::level::trace);  // log.level: trace
     const ouster::BatcherCounters before =
         tracing ? batcher->counters() : ouster::BatcherCounters{};
@@ -174,20 +173,7 @@ void Daemon::State::check_lidar_mode(const ouster::BatcherCounters& c) {
 
 void Daemon::State::publish_input_counters() {
     ouster::BatcherCounters sum = batcher_base;
-    const auto& c = batcher->counters();
-    sum.packets += c.packets;
-    sum.wrong_size += c.wrong_size;
-    sum.bad_crc += c.bad_crc;
-    sum.bad_measurement_id += c.bad_measurement_id;
-    sum.invalid_columns += c.invalid_columns;
-    sum.lost_columns += c.lost_columns;
-    sum.complete_scans += c.complete_scans;
-    sum.incomplete_scans += c.incomplete_scans;
-    sum.late_packets += c.late_packets;
-    sum.init_id_changes += c.init_id_changes;
-    sum.frame_id_resets += c.frame_id_resets;
-    sum.missed_frames += c.missed_frames;
-    sum.last_wrong_size = c.last_wrong_size ? c.last_wrong_size : sum.last_wrong_size;
+    ouster::add_counters(sum, batcher->counters());
     const uint64_t filtered =
         (lidar_rx ? lidar_rx->counters().filtered : 0) + (imu_rx ? imu_rx->counters().filtered : 0);
     std::lock_guard<std::mutex> lock(input_mutex);
@@ -214,7 +200,7 @@ void Daemon::State::replace_batcher(const ouster::SensorInfo& fresh) {
     }
     batcher = std::make_unique<ouster::ScanBatcher>(fresh);
     mode_check.seen_bad_ids = 0;  // the new batcher counts from zero
-    mode_check.seen_wide = mode_check.wide_packets;
+    mode_check.seen_wide = 0;
     mode_check.narrow_run = 0;
     seen_wrong_size = 0;
     seen_init_changes = 0;

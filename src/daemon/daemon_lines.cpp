@@ -48,13 +48,27 @@ void Daemon::State::clear_condition(const std::string& key) {
     conditions.erase(key);
 }
 
+namespace {
+
+// {"size": n, "status": n, ...}: every packet_check.h reason, zeros included, so a consumer
+// sees the full set.
+Json bad_reasons(const ouster::BatcherCounters& b) {
+    Json j = Json::object();
+    for (size_t r = 1; r < size_t(ouster::PacketReject::kCount); ++r)
+        j[ouster::reject_reason_name(ouster::PacketReject(r))] =
+            ouster::reject_count(b, ouster::PacketReject(r));
+    return j;
+}
+
+}  // namespace
+
 std::string daemon_status_line(const StatusInputs& s) {
     const auto& b = s.input.batcher;
     output::StatusCounters c;
     c.host_time_ns = s.host_time_ns;
     c.uptime_s = s.uptime_s;
     c.packets = b.packets;
-    c.packets_dropped = b.wrong_size + b.bad_crc + b.late_packets;
+    c.packets_dropped = ouster::bad_packets(b) + b.late_packets;
     c.lost_columns = b.lost_columns;
     c.frames = b.complete_scans;
     c.frames_processed = s.frames_processed;
@@ -70,7 +84,9 @@ std::string daemon_status_line(const StatusInputs& s) {
         s.columns_per_packet > 0 ? static_cast<uint64_t>(s.columns_per_packet) : 16;
     j["packets_lost"] = (b.lost_columns + cols - 1) / cols;  // whole packets never received
     j["packets_late"] = b.late_packets;
-    j["packets_bad"] = b.wrong_size + b.bad_crc;
+    j["packets_bad"] = ouster::bad_packets(b);  // the sum of packets_bad_reasons
+    j["packets_bad_reasons"] = bad_reasons(b);
+    j["imu_packets_bad"] = s.input.imu_bad;  // wrong size or implausible values
     j["packets_filtered"] = s.input.filtered;
     j["imu_packets"] = s.input.imu_packets;
     j["scans_complete"] = b.complete_scans;

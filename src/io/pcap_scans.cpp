@@ -54,7 +54,6 @@ CaptureStats decode_capture(const std::string& path, const ouster::SensorInfo& i
         }
         ++st.lidar_datagrams;
         if (cb.on_lidar_packet) cb.on_lidar_packet(d);
-        ouster::note_packet(mode, batcher.format(), d.payload.data(), d.payload.size());
         if (batcher.add(d.payload.data(), d.payload.size(), scan)) deliver(scan);
     }
     while (go && batcher.flush(scan)) deliver(scan);

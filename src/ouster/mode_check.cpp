@@ -22,24 +22,19 @@ bool full_window(const SensorInfo& info) {
 
 }  // namespace
 
-void note_packet(ModeCheck& st, const PacketFormat& pf, const uint8_t* packet, size_t size) {
-    if (size != pf.lidar_packet_size || pf.columns_per_frame <= 0) return;
-    const uint8_t* col = nth_col(pf, 0, packet);
-    if (col_measurement_id(pf, col) >= pf.columns_per_frame) ++st.wide_packets;
-}
-
 ModeVerdict check_mode(ModeCheck& st, const LidarScan& scan, const BatcherCounters& counters,
                        const SensorInfo& info) {
     ModeVerdict v;
     const uint64_t new_bad_ids = counters.bad_measurement_id - st.seen_bad_ids;
-    const uint64_t new_wide = st.wide_packets - st.seen_wide;
+    // Both count only packets that passed packet_check.h (a wider mode's own, not junk).
+    const uint64_t new_wide = counters.wide_packets - st.seen_wide;
     st.seen_bad_ids = counters.bad_measurement_id;
-    st.seen_wide = st.wide_packets;
+    st.seen_wide = counters.wide_packets;
     const int last = last_valid_column(scan);
     const bool narrow = full_window(info) && last >= 0 && 2 * (last + 1) <= scan.w;
     st.narrow_run = narrow ? st.narrow_run + 1 : 0;
     // More than a stray corrupt packet or column: the sensor's frames are wider.
-    const bool wide = new_wide >= 2 || new_bad_ids >= 32;
+    const bool wide = new_wide >= kWidePackets || new_bad_ids >= 32;
     if (!st.mismatched && (wide || st.narrow_run >= kNarrowScans)) {
         st.mismatched = true;
         const std::string meta =

@@ -151,7 +151,43 @@ std::string size_mismatch_message(const BatcherCounters& c, const PacketFormat& 
     return msg;
 }
 
-ScanBatcher::ScanBatcher(const SensorInfo& info) : pf_(make_packet_format(info)) {
+uint64_t reject_count(const BatcherCounters& c, PacketReject reason) {
+    if (reason == PacketReject::Size) return c.wrong_size;
+    if (reason == PacketReject::Crc) return c.bad_crc;
+    return c.rejected[size_t(reason)];
+}
+
+uint64_t bad_packets(const BatcherCounters& c) {
+    uint64_t n = 0;
+    for (size_t r = 1; r < size_t(PacketReject::kCount); ++r) n += reject_count(c, PacketReject(r));
+    return n;
+}
+
+void add_counters(BatcherCounters& sum, const BatcherCounters& c) {
+    sum.packets += c.packets;
+    sum.wrong_size += c.wrong_size;
+    sum.bad_crc += c.bad_crc;
+    sum.crc_ok += c.crc_ok;
+    sum.bad_measurement_id += c.bad_measurement_id;
+    sum.invalid_columns += c.invalid_columns;
+    sum.lost_columns += c.lost_columns;
+    sum.complete_scans += c.complete_scans;
+    sum.incomplete_scans += c.incomplete_scans;
+    sum.late_packets += c.late_packets;
+    sum.init_id_changes += c.init_id_changes;
+    sum.unfinished_at_end += c.unfinished_at_end;
+    sum.discarded_scans += c.discarded_scans;
+    if (c.last_wrong_size) sum.last_wrong_size = c.last_wrong_size;
+    sum.missed_frames += c.missed_frames;
+    sum.frame_id_resets += c.frame_id_resets;
+    sum.wide_packets += c.wide_packets;
+    for (size_t r = 0; r < sum.rejected.size(); ++r) sum.rejected[r] += c.rejected[r];
+}
+
+ScanBatcher::ScanBatcher(const SensorInfo& info)
+    : pf_(make_packet_format(info)),
+      period_ns_(column_period_ns(info)),
+      gate_(pf_, period_ns_, info.frames_per_second) {
     for (Slot& s : slot_)
         s.scan = LidarScan(pf_.columns_per_frame, pf_.pixels_per_column, pf_.dual);
     const int w = std::max(pf_.columns_per_frame, 0);
@@ -253,7 +289,7 @@ void ScanBatcher::write_packet(Slot& slot, const uint8_t* packet) {
     }
 }
 
-void ScanBatcher::emit(LidarScan& out) {
+void ScanBatcher::emit() {
     Slot& slot = slot_[0];
     LidarScan& s = slot.scan;
     const int w = s.w, h = s.h;
@@ -282,9 +318,23 @@ void ScanBatcher::emit(LidarScan& out) {
         ++counters_.complete_scans;
     last_emitted_frame_ = s.frame_id;
     emitted_any_ = true;
-    std::swap(out, s);
+    if (ready_n_ == int(ready_.size())) {  // cannot happen with one caller taking each scan
+        ready_head_ = (ready_head_ + 1) % int(ready_.size());
+        --ready_n_;
+        ++counters_.discarded_scans;
+    }
+    std::swap(ready_[size_t((ready_head_ + ready_n_) % int(ready_.size()))], s);
+    ++ready_n_;
     slot.active = false;
     std::swap(slot_[0], slot_[1]);
+}
+
+bool ScanBatcher::take_ready(LidarScan& out) {
+    if (ready_n_ == 0) return false;
+    std::swap(out, ready_[size_t(ready_head_)]);
+    ready_head_ = (ready_head_ + 1) % int(ready_.size());
+    --ready_n_;
+    return true;
 }
 
 void ScanBatcher::discard(Slot& slot) {
@@ -293,67 +343,94 @@ void ScanBatcher::discard(Slot& slot) {
     slot.active = false;
 }
 
-bool ScanBatcher::add(const uint8_t* packet, size_t size, LidarScan& out) {
-    if (packet == nullptr || size != pf_.lidar_packet_size || pf_.columns_per_frame <= 0) {
-        ++counters_.wrong_size;
-        counters_.last_wrong_size = size;
+void ScanBatcher::restart() {
+    discard(slot_[0]);
+    discard(slot_[1]);
+    emitted_any_ = false;
+    started_any_ = false;
+}
+
+// FW 3.x ends packets with a CRC64, FW 2.x with filler: verify once one CRC matched; a stream
+// whose first packets never match carries none, so stop computing it.
+bool ScanBatcher::crc_passes(const uint8_t* packet, size_t size) {
+    if (pf_.profile == LidarProfile::Legacy || crc_misses_ >= kCrcProbePackets) return true;
+    if (packet_crc_ok(pf_, packet, size)) {
+        ++counters_.crc_ok;
+        check_crc_ = true;
+        return true;
+    }
+    if (check_crc_) {
+        ++counters_.bad_crc;
         return false;
     }
-    if (pf_.profile != LidarProfile::Legacy && crc_misses_ < kCrcProbePackets) {
-        // FW 3.x ends packets with a CRC64, FW 2.x with filler: verify once one CRC matched;
-        // a stream whose first packets never match carries none, so stop computing it.
-        if (packet_crc_ok(pf_, packet, size)) {
-            ++counters_.crc_ok;
-            check_crc_ = true;
-        } else if (check_crc_) {
-            ++counters_.bad_crc;
-            return false;
-        } else {
-            ++crc_misses_;
-        }
-    }
-    const LidarPacketHeader hdr = read_packet_header(pf_, packet);
-    const uint16_t frame = pf_.profile == LidarProfile::Legacy
-                               ? col_frame_id(pf_, nth_col(pf_, 0, packet))
-                               : hdr.frame_id;
-    if (seen_packet_ && hdr.init_id != init_id_) {
-        // The sensor restarted: frame ids start over, so nothing open can be finished.
-        ++counters_.init_id_changes;
-        discard(slot_[0]);
-        discard(slot_[1]);
-        emitted_any_ = false;
-        started_any_ = false;
-    } else if (slot_[0].active || emitted_any_) {
-        // Far behind what we have: a restart whose packets carry no init_id (LEGACY), else
-        // every later frame would be dropped as late until the ids caught up (minutes).
-        const uint16_t ref = slot_[0].active ? slot_[0].scan.frame_id : last_emitted_frame_;
-        if (int16_t(uint16_t(frame - ref)) < -kRestartFrames) {
-            ++counters_.frame_id_resets;
-            discard(slot_[0]);
-            discard(slot_[1]);
-            emitted_any_ = false;
-            started_any_ = false;
-        }
-    }
-    seen_packet_ = true;
-    init_id_ = hdr.init_id;
+    ++crc_misses_;
+    return true;
+}
 
+bool ScanBatcher::add(const uint8_t* packet, size_t size, LidarScan& out) {
+    PacketSummary sum;
+    const PacketReject r = check_lidar_packet(pf_, period_ns_, packet, size, sum);
+    if (r == PacketReject::Size) {
+        ++counters_.wrong_size;
+        counters_.last_wrong_size = size;
+    } else if (r != PacketReject::None) {
+        ++counters_.rejected[size_t(r)];
+    } else if (crc_passes(packet, size)) {
+        switch (gate_.offer(packet, sum)) {
+            case StreamGate::Verdict::Follows:
+                accept(packet, sum);
+                break;
+            case StreamGate::Verdict::Held:
+                ++counters_.rejected[size_t(PacketReject::Stream)];
+                break;
+            case StreamGate::Verdict::Confirmed:
+                believe_run(StreamGate::kConfirmPackets - 1);
+                break;
+        }
+    }
+    return take_ready(out);
+}
+
+// A run of agreeing packets that did not follow the stream: the first packets of a stream, a
+// sensor restart (init_id changed, or LEGACY frame ids far behind), or a jump ahead in time.
+void ScanBatcher::believe_run(int already_counted) {
+    counters_.rejected[size_t(PacketReject::Stream)] -= uint64_t(already_counted);
+    const PacketSummary& first = gate_.confirmed_summary(0);
+    if (gate_.anchored()) {
+        if (first.init_id != gate_.init_id()) {
+            ++counters_.init_id_changes;  // frame ids start over: nothing open can finish
+            restart();
+        } else if (int16_t(uint16_t(first.frame_id - gate_.frame())) < -kRestartFrames) {
+            // Else every later frame would be dropped as late until the ids caught up.
+            ++counters_.frame_id_resets;
+            restart();
+        }
+    }
+    gate_.forget();  // the stream continues from this run
+    for (int i = 0; i < gate_.confirmed_size(); ++i)
+        accept(gate_.confirmed_packet(i), gate_.confirmed_summary(i));
+}
+
+void ScanBatcher::accept(const uint8_t* packet, const PacketSummary& sum) {
+    gate_.anchor(sum);
+    const LidarPacketHeader hdr = read_packet_header(pf_, packet);
+    const uint16_t frame = sum.frame_id;
     if (!slot_[0].active) {
         if (emitted_any_ && int16_t(uint16_t(frame - last_emitted_frame_)) <= 0) {
             ++counters_.late_packets;
-            return false;
+            return;
         }
         start(slot_[0], frame, hdr);
     }
-    bool emitted = false;
     int d = int16_t(uint16_t(frame - slot_[0].scan.frame_id));
     if (d < 0) {
         ++counters_.late_packets;
-        return false;
+        return;
     }
+    bool emitted = false;
     if (d >= 2) {
         // A packet two frames ahead: the open scan can get nothing more.
-        emit(out);
+        emit();
         emitted = true;
         if (slot_[0].active && int16_t(uint16_t(frame - slot_[0].scan.frame_id)) >= 2)
             discard(slot_[0]);
@@ -361,25 +438,25 @@ bool ScanBatcher::add(const uint8_t* packet, size_t size, LidarScan& out) {
         d = int16_t(uint16_t(frame - slot_[0].scan.frame_id));
     }
     ++counters_.packets;
+    if (sum.first_id >= pf_.columns_per_frame) ++counters_.wide_packets;
     if (d == 0) {
         write_packet(slot_[0], packet);
-        if (!emitted && slot_[0].received_expected == expected_count_) {
-            emit(out);
-            emitted = true;
-        }
-        return emitted;
+        if (!emitted && slot_[0].received_expected == expected_count_) emit();
+        return;
     }
     // d == 1: the following frame.
     if (!slot_[1].active) start(slot_[1], frame, hdr);
     write_packet(slot_[1], packet);
-    if (!emitted && slot_[1].packets_seen >= kReorderPackets) {
-        emit(out);
-        emitted = true;
-    }
-    return emitted;
+    if (!emitted && slot_[1].packets_seen >= kReorderPackets) emit();
 }
 
 bool ScanBatcher::flush(LidarScan& out) {
+    if (take_ready(out)) return true;
+    // A stream too short to confirm (a one-packet capture): believe its longest run.
+    if (!gate_.anchored() && gate_.confirm_best()) {
+        believe_run(gate_.confirmed_size());
+        if (take_ready(out)) return true;
+    }
     Slot& s = slot_[0];
     if (!s.active) return false;
     const bool last = !slot_[1].active;
@@ -389,8 +466,8 @@ bool ScanBatcher::flush(LidarScan& out) {
         s.active = false;
         return false;
     }
-    emit(out);
-    return true;
+    emit();
+    return take_ready(out);
 }
 
 }  // namespace persontrack::ouster

@@ -29,10 +29,18 @@ struct PacketSpec {
     uint16_t frame_id = 0;
     int first_col = 0;  // measurement id of column 0
     uint32_t init_id = 0x123456;
-    uint32_t status = 1;  // every column's status
-    uint64_t timestamp0 = 1000000000ull;
+    uint32_t status = 1;                  // every column's status
+    uint64_t timestamp0 = 1000000000ull;  // start of frame 0 (frames 100 ms apart, 10 Hz)
+    int64_t frame_seq = -1;               // frame count since frame 0; -1: frame_id (no wrap)
     bool with_crc = false;
 };
+
+// Column timestamp as a 10 Hz sensor of the format's width sends it.
+inline uint64_t column_time(const PacketFormat& pf, const PacketSpec& s, int m) {
+    const int64_t seq = s.frame_seq >= 0 ? s.frame_seq : int64_t(s.frame_id);
+    const uint64_t w = uint64_t(pf.columns_per_frame > 0 ? pf.columns_per_frame : 1024);
+    return s.timestamp0 + uint64_t(seq) * 100000000ull + uint64_t(m) * 100000000ull / w;
+}
 
 inline std::vector<uint8_t> build_packet(const PacketFormat& pf, const PacketSpec& s) {
     std::vector<uint8_t> b(pf.lidar_packet_size, 0);
@@ -47,11 +55,12 @@ inline std::vector<uint8_t> build_packet(const PacketFormat& pf, const PacketSpe
     for (int i = 0; i < pf.columns_per_packet; ++i) {
         uint8_t* col = &b[pf.packet_header_size + size_t(i) * pf.col_size];
         const int m = s.first_col + i;
-        store<uint64_t>(col, s.timestamp0 + uint64_t(m) * 97656);
+        store<uint64_t>(col, column_time(pf, s, m));
         store<uint16_t>(col + 8, uint16_t(m));
         if (legacy) {
             store<uint16_t>(col + 10, s.frame_id);
-            store<uint32_t>(col + 12, uint32_t(m) * 88);
+            const int w = pf.columns_per_frame > 0 ? pf.columns_per_frame : 1024;
+            store<uint32_t>(col + 12, uint32_t(uint64_t(m) * 90112 / uint64_t(w)));
             store<uint32_t>(col + pf.col_size - 4, s.status ? 0xffffffffu : 0u);
         } else {
             store<uint16_t>(col + 10, uint16_t(s.status));

@@ -94,7 +94,9 @@ TEST_CASE("every profile decodes into the right pixels") {
                 CHECK(s.reflectivity2[3 * 512 + 9] == pt_test::test_refl(3, 9) + 1);
             }
             CHECK(s.measurement_id[100] == 100);
-            CHECK(s.timestamp[100] == 1000000000ull + 100 * 97656);
+            PacketSpec at;
+            at.frame_id = 10;
+            CHECK(s.timestamp[100] == pt_test::column_time(f.b.format(), at, 100));
             CHECK(f.b.counters().complete_scans == 1);
             CHECK(f.b.counters().lost_columns == 0);
         }
@@ -200,7 +202,9 @@ TEST_CASE("a jump of two frames closes the open scan") {
     CHECK(f.b.counters().lost_columns == 512 - 160);
 }
 
-// Proves invalid columns (status bit 0 clear) and out-of-range measurement ids are ignored.
+// Proves invalid columns (status bit 0 clear) are kept as received-but-invalid, and a packet
+// whose measurement ids lie past the width (without a wider mode's own encoder counts) is
+// rejected whole before it touches the scan.
 TEST_CASE("invalid columns and bad measurement ids are dropped and counted") {
     Feed f(sensor(LidarProfile::RNG19_RFL8_SIG16_NIR16));
     auto a = frame_packets(f.b.format(), 3);
@@ -221,7 +225,8 @@ TEST_CASE("invalid columns and bad measurement ids are dropped and counted") {
     CHECK(f.scans[0].valid_columns == 512 - 16);
     CHECK(f.b.counters().invalid_columns == 16);
     CHECK(f.b.counters().lost_columns == 0);  // they were received, just not valid
-    CHECK(f.b.counters().bad_measurement_id == 16);
+    CHECK(f.b.counters().rejected[size_t(PacketReject::MeasurementId)] == 1);
+    CHECK(f.b.counters().bad_measurement_id == 0);  // no column of it reached the batcher
 }
 
 // Proves a sensor restart (new init_id) drops the half-built scan and starts over at any id.
@@ -290,7 +295,8 @@ TEST_CASE("random packets never crash the batcher") {
         }
         while (b.flush(s)) CHECK(s.w == 512);
         const auto& c = b.counters();
-        CHECK(c.packets + c.wrong_size + c.bad_crc + c.late_packets == 1000);
+        CHECK(c.packets + bad_packets(c) + c.late_packets == 1000);
+        CHECK(c.packets == 0);  // random bytes are never self-consistent
     }
 }
 

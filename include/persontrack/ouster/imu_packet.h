@@ -23,6 +23,10 @@ struct ImuSample {
 
 // nullopt when the size is not 48 bytes.
 std::optional<ImuSample> parse_imu_packet(const uint8_t* data, size_t size);
+// What a real IMU sends, beyond the size: the three timestamps within 1 s of each other (all
+// zero accepted), accelerations finite within 16 g, angular rates finite within 4000 deg/s.
+// Random 48-byte datagrams fail it; the daemon counts those as imu_packets_bad.
+bool imu_packet_plausible(const uint8_t* packet, size_t size);
 // The inverse, for the simulator: writes 48 bytes.
 void write_imu_packet(const ImuSample& sample, uint8_t* out);
 

@@ -15,8 +15,7 @@ namespace persontrack::ouster {
 struct ModeCheck {
     int narrow_run = 0;             // scans in a row holding only the lower half of the columns
     uint64_t seen_bad_ids = 0;      // batcher's bad_measurement_id at the last scan
-    uint64_t wide_packets = 0;      // packets whose first column lies past the metadata's width
-    uint64_t seen_wide = 0;         // wide_packets at the last scan
+    uint64_t seen_wide = 0;         // batcher's wide_packets at the last scan
     bool mismatched = false;        // established (reported once) and not yet recovered
     uint64_t mismatched_scans = 0;  // scans not processed because of it (STATUS)
 };
@@ -31,9 +30,8 @@ struct ModeVerdict {
 // Scans in a row that must look narrower before it is called a mismatch (not packet loss).
 constexpr int kNarrowScans = 3;
 
-// Called for every lidar packet before the batcher: a packet of a wider mode, whose columns
-// lie past the metadata's width, would otherwise pass as "late" once a scan is complete.
-void note_packet(ModeCheck& st, const PacketFormat& pf, const uint8_t* packet, size_t size);
+// Packets of a wider mode since the last scan that make it a mismatch: a short run, never one.
+constexpr uint64_t kWidePackets = 4;
 
 // Called for every scan the batcher emits, with its counters after that scan and the metadata
 // it was batched with.
