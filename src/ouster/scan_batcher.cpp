@@ -413,6 +413,8 @@ void ScanBatcher::believe_run(int already_counted) {
 
 void ScanBatcher::accept(const uint8_t* packet, const PacketSummary& sum) {
     gate_.anchor(sum);
+    // Counted before the late check: a wider mode's second half comes after its scan is done.
+    if (sum.first_id >= pf_.columns_per_frame) ++counters_.wide_packets;
     const LidarPacketHeader hdr = read_packet_header(pf_, packet);
     const uint16_t frame = sum.frame_id;
     if (!slot_[0].active) {
@@ -438,7 +440,6 @@ void ScanBatcher::accept(const uint8_t* packet, const PacketSummary& sum) {
         d = int16_t(uint16_t(frame - slot_[0].scan.frame_id));
     }
     ++counters_.packets;
-    if (sum.first_id >= pf_.columns_per_frame) ++counters_.wide_packets;
     if (d == 0) {
         write_packet(slot_[0], packet);
         if (!emitted && slot_[0].received_expected == expected_count_) emit();

@@ -58,7 +58,8 @@ void StreamGate::release() {
 
 StreamGate::Verdict StreamGate::offer(const uint8_t* packet, const PacketSummary& s) {
     release();
-    if (anchored_ && s.init_id == init_id_ && on_time(s, ref_frame_, ref_start_))
+    if (anchored_ && s.init_id == init_id_ && frame_delta(s.frame_id, ref_frame_) >= -kLateFrames &&
+        on_time(s, ref_frame_, ref_start_))
         return Verdict::Follows;
     Run* run = nullptr;
     for (Run& r : runs_)

@@ -32,7 +32,7 @@ struct BatcherCounters {
     size_t last_wrong_size = 0;      // size of the last wrong-size packet, for the error message
     uint64_t missed_frames = 0;      // frame ids jumped over between scans (silence, burst loss)
     uint64_t frame_id_resets = 0;    // restarts seen as a frame id far behind (LEGACY: no init_id)
-    uint64_t wide_packets = 0;       // accepted packets whose first column lies past the width
+    uint64_t wide_packets = 0;       // valid packets whose first column lies past the width
     // Packets dropped by packet_check.h's reasons other than Size and Crc (those are wrong_size
     // and bad_crc above); Stream counts packets held that never joined a believed run.
     std::array<uint64_t, size_t(PacketReject::kCount)> rejected{};
@@ -69,7 +69,7 @@ public:
     // Packets without a matching CRC64 before concluding the firmware sends none (FW < 3).
     static constexpr int kCrcProbePackets = 16;
     // A frame id this many frames behind the open/last scan is a sensor restart, not lateness.
-    static constexpr int kRestartFrames = 10;
+    static constexpr int kRestartFrames = StreamGate::kLateFrames;
 
 private:
     // A scan being assembled: per column 0 = never seen, 1 = seen invalid, 2 = data written.
