@@ -318,13 +318,18 @@ void ScanBatcher::emit() {
         ++counters_.complete_scans;
     last_emitted_frame_ = s.frame_id;
     emitted_any_ = true;
-    if (ready_n_ == int(ready_.size())) {  // cannot happen with one caller taking each scan
-        ready_head_ = (ready_head_ + 1) % int(ready_.size());
-        --ready_n_;
-        ++counters_.discarded_scans;
+    if (out_ && !out_taken_) {  // the common case: straight to the caller
+        std::swap(*out_, s);
+        out_taken_ = true;
+    } else {  // a second scan in one call (a believed run): handed out with the next call
+        if (ready_n_ == int(ready_.size())) {
+            ready_head_ = (ready_head_ + 1) % int(ready_.size());
+            --ready_n_;
+            ++counters_.discarded_scans;
+        }
+        std::swap(ready_[size_t((ready_head_ + ready_n_) % int(ready_.size()))], s);
+        ++ready_n_;
     }
-    std::swap(ready_[size_t((ready_head_ + ready_n_) % int(ready_.size()))], s);
-    ++ready_n_;
     slot.active = false;
     std::swap(slot_[0], slot_[1]);
 }
@@ -368,6 +373,8 @@ bool ScanBatcher::crc_passes(const uint8_t* packet, size_t size) {
 }
 
 bool ScanBatcher::add(const uint8_t* packet, size_t size, LidarScan& out) {
+    out_ = &out;
+    out_taken_ = take_ready(out);  // an older scan first
     PacketSummary sum;
     const PacketReject r = check_lidar_packet(pf_, period_ns_, packet, size, sum);
     if (r == PacketReject::Size) {
@@ -383,12 +390,16 @@ bool ScanBatcher::add(const uint8_t* packet, size_t size, LidarScan& out) {
             case StreamGate::Verdict::Held:
                 ++counters_.rejected[size_t(PacketReject::Stream)];
                 break;
+            case StreamGate::Verdict::Duplicate:
+                ++counters_.late_packets;
+                break;
             case StreamGate::Verdict::Confirmed:
                 believe_run(StreamGate::kConfirmPackets - 1);
                 break;
         }
     }
-    return take_ready(out);
+    out_ = nullptr;
+    return out_taken_;
 }
 
 // A run of agreeing packets that did not follow the stream: the first packets of a stream, a
@@ -453,22 +464,26 @@ void ScanBatcher::accept(const uint8_t* packet, const PacketSummary& sum) {
 
 bool ScanBatcher::flush(LidarScan& out) {
     if (take_ready(out)) return true;
+    out_ = &out;
+    out_taken_ = false;
     // A stream too short to confirm (a one-packet capture): believe its longest run.
-    if (!gate_.anchored() && gate_.confirm_best()) {
-        believe_run(gate_.confirmed_size());
-        if (take_ready(out)) return true;
-    }
+    if (!gate_.anchored() && gate_.confirm_best()) believe_run(gate_.confirmed_size());
     Slot& s = slot_[0];
-    if (!s.active) return false;
+    if (out_taken_ || !s.active) {
+        out_ = nullptr;
+        return out_taken_;
+    }
     const bool last = !slot_[1].active;
     if (last && s.state[size_t(last_expected_col_)] == 0) {
         // The capture stopped inside this scan: not a loss, and not a scan worth emitting.
         ++counters_.unfinished_at_end;
         s.active = false;
+        out_ = nullptr;
         return false;
     }
     emit();
-    return take_ready(out);
+    out_ = nullptr;
+    return out_taken_;
 }
 
 }  // namespace persontrack::ouster

@@ -18,7 +18,10 @@ int frame_delta(uint16_t to, uint16_t from) { return int16_t(uint16_t(to - from)
 StreamGate::StreamGate(const PacketFormat& pf, double column_period_ns, int frames_per_second)
     : pf_(pf),
       period_ns_(column_period_ns),
-      frame_ns_(frames_per_second > 0 ? 1e9 / frames_per_second : 0) {}
+      frame_ns_(frames_per_second > 0 ? 1e9 / frames_per_second : 0) {
+    for (Run& r : runs_)  // allocated once: a flood never grows the heap
+        for (auto& buf : r.packets) buf.reserve(pf_.lidar_packet_size);
+}
 
 double StreamGate::frame_start(const PacketSummary& s) const {
     if (s.timestamp0 == 0 || frame_ns_ <= 0) return 0;
@@ -62,8 +65,15 @@ StreamGate::Verdict StreamGate::offer(const uint8_t* packet, const PacketSummary
         on_time(s, ref_frame_, ref_start_))
         return Verdict::Follows;
     Run* run = nullptr;
-    for (Run& r : runs_)
-        if (r.n > 0 && r.n < kConfirmPackets && extends(r, s)) run = &r;
+    for (Run& r : runs_) {
+        if (r.n == 0 || r.n >= kConfirmPackets) continue;
+        const PacketSummary& last = r.sums[size_t(r.n - 1)];
+        if (last.frame_id == s.frame_id && last.first_id == s.first_id &&
+            last.init_id == s.init_id &&
+            std::memcmp(r.packets[size_t(r.n - 1)].data(), packet, pf_.lidar_packet_size) == 0)
+            return Verdict::Duplicate;
+        if (extends(r, s)) run = &r;
+    }
     if (run == nullptr) {  // a new run in the least recently touched slot
         run = &*std::min_element(runs_.begin(), runs_.end(),
                                  [](const Run& a, const Run& b) { return a.touched < b.touched; });

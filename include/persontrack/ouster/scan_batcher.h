@@ -83,7 +83,7 @@ private:
     };
     void start(Slot& slot, uint16_t frame_id, const LidarPacketHeader& hdr);
     void write_packet(Slot& slot, const uint8_t* packet);
-    void emit();  // slot_[0] -> the ready scans, slot_[1] becomes slot_[0]
+    void emit();  // slot_[0] -> *out_ (else the ready scans), slot_[1] becomes slot_[0]
     bool take_ready(LidarScan& out);
     void discard(Slot& slot);
     void restart();
@@ -96,6 +96,8 @@ private:
     BatcherCounters counters_;
     StreamGate gate_;
     Slot slot_[2];                    // [0] the oldest open scan, [1] the following frame
+    LidarScan* out_ = nullptr;        // the caller's scan during add()/flush()
+    bool out_taken_ = false;          // it holds a scan already
     std::array<LidarScan, 3> ready_;  // emitted scans not yet handed out, oldest at ready_head_
     int ready_head_ = 0, ready_n_ = 0;
     bool emitted_any_ = false;

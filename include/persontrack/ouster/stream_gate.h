@@ -24,7 +24,8 @@ public:
 
     StreamGate(const PacketFormat& pf, double column_period_ns, int frames_per_second);
 
-    enum class Verdict { Follows, Held, Confirmed };
+    // Duplicate: a copy of a packet already held (counted late, as a copy in the stream is).
+    enum class Verdict { Follows, Held, Duplicate, Confirmed };
     Verdict offer(const uint8_t* packet, const PacketSummary& s);
     // At the end of a stream that was never anchored: believe the longest held run.
     bool confirm_best();
