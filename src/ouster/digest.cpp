@@ -3,6 +3,8 @@
 
 #include <openssl/evp.h>
 
+#include <boost/endian/conversion.hpp>
+
 #include <cstring>
 #include <stdexcept>
 
@@ -42,30 +44,9 @@ std::string Md5::hex() {
 
 namespace {
 
-uint32_t u32(const uint8_t* p) {
-    uint32_t v;
-    std::memcpy(&v, p, 4);
-    return v;
-}
-uint16_t u16(const uint8_t* p) {
-    uint16_t v;
-    std::memcpy(&v, p, 2);
-    return v;
-}
+uint32_t u32(const uint8_t* p) { return boost::endian::load_little_u32(p); }
 
-int raw_words(LidarProfile p) {
-    switch (p) {
-        case LidarProfile::Legacy:
-            return 0;
-        case LidarProfile::RNG19_RFL8_SIG16_NIR16:
-            return 3;
-        case LidarProfile::RNG15_RFL8_NIR8:
-            return 1;
-        case LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL:
-            return 4;
-    }
-    return 0;
-}
+int raw_words(LidarProfile p) { return channel_layout(p).raw_words; }
 
 // Bytes per value of each field in the digest (the smallest unsigned type holding its bits).
 size_t field_bytes(const std::string& f) {
@@ -122,40 +103,8 @@ std::vector<std::string> scan_field_names(LidarProfile p) {
 
 uint32_t pixel_field(LidarProfile p, const std::string& f, const uint8_t* px) {
     if (f.rfind("RAW32_WORD", 0) == 0) return u32(px + 4 * (std::stoi(f.substr(10)) - 1));
-    switch (p) {
-        case LidarProfile::Legacy:
-            if (f == "RANGE") return u32(px) & 0x000fffff;
-            if (f == "FLAGS") return px[3] >> 4;
-            if (f == "REFLECTIVITY") return px[4];
-            if (f == "SIGNAL") return u16(px + 6);
-            if (f == "NEAR_IR") return u16(px + 8);
-            break;
-        case LidarProfile::RNG19_RFL8_SIG16_NIR16:
-            if (f == "RANGE") return u32(px) & 0x0007ffff;
-            if (f == "FLAGS") return px[2] >> 3;
-            if (f == "REFLECTIVITY") return px[4];
-            if (f == "SIGNAL") return u16(px + 6);
-            if (f == "NEAR_IR") return u16(px + 8);
-            break;
-        case LidarProfile::RNG15_RFL8_NIR8:
-            if (f == "RANGE") return uint32_t(u16(px) & 0x7fff) << 3;
-            if (f == "FLAGS") return px[1] >> 7;
-            if (f == "REFLECTIVITY") return px[2];
-            if (f == "NEAR_IR") return uint32_t(px[3]) << 4;
-            break;
-        case LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL:
-            if (f == "RANGE") return u32(px) & 0x0007ffff;
-            if (f == "FLAGS") return px[2] >> 3;
-            if (f == "REFLECTIVITY") return px[3];
-            if (f == "RANGE2") return u32(px + 4) & 0x0007ffff;
-            if (f == "FLAGS2") return px[6] >> 3;
-            if (f == "REFLECTIVITY2") return px[7];
-            if (f == "SIGNAL") return u16(px + 8);
-            if (f == "SIGNAL2") return u16(px + 10);
-            if (f == "NEAR_IR") return u16(px + 12);
-            break;
-    }
-    return 0;
+    const FieldLayout* field = field_by_name(channel_layout(p), f);
+    return field ? read_field(*field, px) : 0;
 }
 
 DigestBuilder::DigestBuilder(const PacketFormat& pf)

@@ -133,9 +133,30 @@ std::vector<int> default_pixel_shift(int h, int w) {
     return shift;
 }
 
-}  // namespace
+// The JSON objects fields live in: nested (FW >= 2.4 / SDK >= 0.7) groups them, legacy keeps
+// them at the top (r).
+struct Sections {
+    const json* r = nullptr;
+    const json *si = nullptr, *cp = nullptr, *bi = nullptr, *li = nullptr, *ii = nullptr;
+    const json* fmt = nullptr;  // lidar_data_format, else data_format, else none (FW 1.13)
+    std::string fp;             // its name, for messages: "lidar_data_format." ...
+};
 
-SensorInfo parse_metadata(const std::string& json_text) {
+Sections sections(const json& root) {
+    Sections s;
+    s.r = &root;
+    s.si = member(s.r, "sensor_info");
+    s.cp = member(s.r, "config_params");
+    s.bi = member(s.r, "beam_intrinsics");
+    s.li = member(s.r, "lidar_intrinsics");
+    s.ii = member(s.r, "imu_intrinsics");
+    const json* ldf = member(s.r, "lidar_data_format");
+    s.fmt = ldf ? ldf : member(s.r, "data_format");
+    s.fp = ldf ? "lidar_data_format." : "data_format.";
+    return s;
+}
+
+json parse_root(const std::string& json_text) {
     json root;
     try {
         root = json::parse(json_text);
@@ -143,129 +164,143 @@ SensorInfo parse_metadata(const std::string& json_text) {
         throw MetadataError(std::string("metadata is not valid JSON: ") + e.what());
     }
     if (!root.is_object()) throw MetadataError("metadata must be a JSON object");
+    return root;
+}
 
-    // Nested layout (FW >= 2.4 / SDK >= 0.7) groups fields; legacy keeps them at the top.
-    const json* r = &root;
-    const json* si = member(r, "sensor_info");
-    const json* cp = member(r, "config_params");
-    const json* bi = member(r, "beam_intrinsics");
-    const json* li = member(r, "lidar_intrinsics");
-    const json* ii = member(r, "imu_intrinsics");
-    const json* ldf = member(r, "lidar_data_format");
-    const json* df = member(r, "data_format");
-
-    SensorInfo info;
-    if (auto f = find({{si, "sensor_info.prod_line"}, {r, "prod_line"}}); f.value)
+// Product, serial, firmware, init_id, timestamp mode; returns the lidar mode's column count.
+int read_identity(const Sections& s, SensorInfo& info) {
+    if (auto f = find({{s.si, "sensor_info.prod_line"}, {s.r, "prod_line"}}); f.value)
         info.prod_line = text(f);
-    if (auto f = find({{si, "sensor_info.prod_sn"}, {r, "prod_sn"}}); f.value)
+    if (auto f = find({{s.si, "sensor_info.prod_sn"}, {s.r, "prod_sn"}}); f.value)
         info.prod_sn = id_text(f);
-    if (auto f = find({{si, "sensor_info.build_rev"}, {r, "build_rev"}}); f.value)
+    if (auto f = find({{s.si, "sensor_info.build_rev"}, {s.r, "build_rev"}}); f.value)
         info.fw_rev = text(f);
-    if (auto f = find({{si, "sensor_info.initialization_id"}, {r, "initialization_id"}}); f.value) {
+    if (auto f = find({{s.si, "sensor_info.initialization_id"}, {s.r, "initialization_id"}});
+        f.value) {
         const int64_t id = f.value->is_number_integer() ? f.value->get<int64_t>() : -1;
         if (id < 0 || id > 0xffffff) fail(f.name, "must be an integer in [0, 2^24)");
         info.init_id = uint32_t(id);
     }
-    if (auto f = find({{cp, "config_params.timestamp_mode"}, {r, "timestamp_mode"}}); f.value)
+    if (auto f = find({{s.cp, "config_params.timestamp_mode"}, {s.r, "timestamp_mode"}}); f.value)
         info.timestamp_mode = text(f);
-
     int mode_cols = 0;
-    if (auto f = find({{cp, "config_params.lidar_mode"}, {r, "lidar_mode"}}); f.value) {
+    if (auto f = find({{s.cp, "config_params.lidar_mode"}, {s.r, "lidar_mode"}}); f.value) {
         info.lidar_mode = text(f);
         if (!parse_mode(info.lidar_mode, mode_cols, info.frames_per_second))
             fail(f.name, "must look like \"1024x10\"");
     }
+    return mode_cols;
+}
 
-    auto beam_alt =
-        find({{bi, "beam_intrinsics.beam_altitude_angles"}, {r, "beam_altitude_angles"}});
-    auto beam_az = find({{bi, "beam_intrinsics.beam_azimuth_angles"}, {r, "beam_azimuth_angles"}});
-    if (!beam_alt.value) fail(beam_alt.name, "is missing");
-    if (!beam_az.value) fail(beam_az.name, "is missing");
-    info.beam_altitude_angles = numbers(beam_alt);
-    info.beam_azimuth_angles = numbers(beam_az);
-
-    const json* fmt = ldf ? ldf : df;
-    const std::string fp = ldf ? "lidar_data_format." : "data_format.";
-    if (fmt) {
-        auto ppc = find({{fmt, fp + "pixels_per_column"}});
-        auto cpf = find({{fmt, fp + "columns_per_frame"}});
-        if (!ppc.value) fail(ppc.name, "is missing");
-        if (!cpf.value) fail(cpf.name, "is missing");
-        info.pixels_per_column = integer(ppc);
-        info.columns_per_frame = integer(cpf);
-        if (auto f = find({{fmt, fp + "columns_per_packet"}}); f.value)
-            info.columns_per_packet = integer(f);
-        if (auto f = find({{fmt, fp + "pixel_shift_by_row"}}); f.value)
-            info.pixel_shift_by_row = integers(f);
-        else
-            info.pixel_shift_by_row.assign(std::max(info.pixels_per_column, 0), 0);
-        if (auto f = find({{fmt, fp + "fps"}}); f.value) info.frames_per_second = integer(f);
-    } else {
-        // FW 1.13: no data_format; one row per calibrated beam, columns from lidar_mode.
+// Image size, columns per packet, staggering, fps; FW 1.13 (no data_format) from lidar_mode.
+void read_data_format(const Sections& s, int mode_cols, SensorInfo& info) {
+    if (!s.fmt) {  // one row per calibrated beam, columns from lidar_mode
         if (mode_cols == 0) fail("lidar_mode", "is missing (and there is no data_format)");
         info.pixels_per_column = int(info.beam_altitude_angles.size());
         info.columns_per_frame = mode_cols;
         info.pixel_shift_by_row = default_pixel_shift(info.pixels_per_column, mode_cols);
+        return;
     }
+    auto ppc = find({{s.fmt, s.fp + "pixels_per_column"}});
+    auto cpf = find({{s.fmt, s.fp + "columns_per_frame"}});
+    if (!ppc.value) fail(ppc.name, "is missing");
+    if (!cpf.value) fail(cpf.name, "is missing");
+    info.pixels_per_column = integer(ppc);
+    info.columns_per_frame = integer(cpf);
+    if (auto f = find({{s.fmt, s.fp + "columns_per_packet"}}); f.value)
+        info.columns_per_packet = integer(f);
+    if (auto f = find({{s.fmt, s.fp + "pixel_shift_by_row"}}); f.value)
+        info.pixel_shift_by_row = integers(f);
+    else
+        info.pixel_shift_by_row.assign(std::max(info.pixels_per_column, 0), 0);
+    if (auto f = find({{s.fmt, s.fp + "fps"}}); f.value) info.frames_per_second = integer(f);
+}
+
+// Every per-row table has one entry per row, sizes in range; then the azimuth window.
+void check_shape(const Sections& s, const Field& alt, const Field& az, SensorInfo& info) {
     const int h = info.pixels_per_column, w = info.columns_per_frame;
-    if (h <= 0 || h > 256) fail(fp + "pixels_per_column", "must be in [1, 256]");
-    if (w <= 0 || w > 8192) fail(fp + "columns_per_frame", "must be in [1, 8192]");
+    if (h <= 0 || h > 256) fail(s.fp + "pixels_per_column", "must be in [1, 256]");
+    if (w <= 0 || w > 8192) fail(s.fp + "columns_per_frame", "must be in [1, 8192]");
     if (info.columns_per_packet <= 0 || info.columns_per_packet > w)
-        fail(fp + "columns_per_packet", "must be in [1, columns_per_frame]");
+        fail(s.fp + "columns_per_packet", "must be in [1, columns_per_frame]");
     if (int(info.pixel_shift_by_row.size()) != h)
-        fail(fp + "pixel_shift_by_row", "must have pixels_per_column entries");
+        fail(s.fp + "pixel_shift_by_row", "must have pixels_per_column entries");
     if (int(info.beam_altitude_angles.size()) != h)
-        fail(beam_alt.name, "must have pixels_per_column entries");
+        fail(alt.name, "must have pixels_per_column entries");
     if (int(info.beam_azimuth_angles.size()) != h)
-        fail(beam_az.name, "must have pixels_per_column entries");
+        fail(az.name, "must have pixels_per_column entries");
     info.column_window = {0, w - 1};
-    if (auto f = find({{fmt, fp + "column_window"}}); f.value) {
+    if (auto f = find({{s.fmt, s.fp + "column_window"}}); f.value) {
         const std::vector<int> cw = integers(f);
         if (cw.size() != 2) fail(f.name, "must hold two integers");
         info.column_window = {cw[0], cw[1]};
     }
+}
 
-    if (auto f = find({{fmt, fp + "udp_profile_lidar"},
-                       {cp, "config_params.udp_profile_lidar"},
-                       {r, "udp_profile_lidar"}});
+void read_udp(const Sections& s, SensorInfo& info) {
+    if (auto f = find({{s.fmt, s.fp + "udp_profile_lidar"},
+                       {s.cp, "config_params.udp_profile_lidar"},
+                       {s.r, "udp_profile_lidar"}});
         f.value)
         info.udp_profile_lidar = lidar_profile(f);
-    if (auto f = find({{fmt, fp + "udp_profile_imu"},
-                       {cp, "config_params.udp_profile_imu"},
-                       {r, "udp_profile_imu"}});
-        f.value) {
-        const std::string s = text(f);
-        info.udp_profile_imu = s == "LEGACY" ? ImuProfile::Legacy : ImuProfile::Other;
-    }
-    if (auto f = find({{cp, "config_params.udp_port_lidar"}, {r, "udp_port_lidar"}}); f.value)
+    if (auto f = find({{s.fmt, s.fp + "udp_profile_imu"},
+                       {s.cp, "config_params.udp_profile_imu"},
+                       {s.r, "udp_profile_imu"}});
+        f.value)
+        info.udp_profile_imu = text(f) == "LEGACY" ? ImuProfile::Legacy : ImuProfile::Other;
+    if (auto f = find({{s.cp, "config_params.udp_port_lidar"}, {s.r, "udp_port_lidar"}}); f.value)
         info.udp_port_lidar = integer(f);
-    if (auto f = find({{cp, "config_params.udp_port_imu"}, {r, "udp_port_imu"}}); f.value)
+    if (auto f = find({{s.cp, "config_params.udp_port_imu"}, {s.r, "udp_port_imu"}}); f.value)
         info.udp_port_imu = integer(f);
     if (info.udp_port_lidar < 0 || info.udp_port_lidar > 65535)
         fail("udp_port_lidar", "is out of range");
     if (info.udp_port_imu < 0 || info.udp_port_imu > 65535) fail("udp_port_imu", "is out of range");
+}
 
+// Beam origin and the three transforms, each with the SDK's default when absent.
+void read_transforms(const Sections& s, SensorInfo& info) {
     info.lidar_origin_to_beam_origin_mm = default_beam_origin_mm(info.prod_line);
-    if (auto f = find({{bi, "beam_intrinsics.lidar_origin_to_beam_origin_mm"},
-                       {r, "lidar_origin_to_beam_origin_mm"}});
+    if (auto f = find({{s.bi, "beam_intrinsics.lidar_origin_to_beam_origin_mm"},
+                       {s.r, "lidar_origin_to_beam_origin_mm"}});
         f.value)
         info.lidar_origin_to_beam_origin_mm = number(f);
     info.beam_to_lidar_transform = identity_mat4();
     info.beam_to_lidar_transform[3] = info.lidar_origin_to_beam_origin_mm;
-    if (auto f =
-            find({{bi, "beam_intrinsics.beam_to_lidar_transform"}, {r, "beam_to_lidar_transform"}});
+    if (auto f = find(
+            {{s.bi, "beam_intrinsics.beam_to_lidar_transform"}, {s.r, "beam_to_lidar_transform"}});
         f.value)
         info.beam_to_lidar_transform = mat4(f);
     info.lidar_to_sensor_transform = {-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 36.18, 0, 0, 0, 1};
-    if (auto f = find(
-            {{li, "lidar_intrinsics.lidar_to_sensor_transform"}, {r, "lidar_to_sensor_transform"}});
+    if (auto f = find({{s.li, "lidar_intrinsics.lidar_to_sensor_transform"},
+                       {s.r, "lidar_to_sensor_transform"}});
         f.value)
         info.lidar_to_sensor_transform = mat4(f);
     info.imu_to_sensor_transform = {1, 0, 0, 6.253, 0, 1, 0, -11.775, 0, 0, 1, 7.645, 0, 0, 0, 1};
-    if (auto f =
-            find({{ii, "imu_intrinsics.imu_to_sensor_transform"}, {r, "imu_to_sensor_transform"}});
+    if (auto f = find(
+            {{s.ii, "imu_intrinsics.imu_to_sensor_transform"}, {s.r, "imu_to_sensor_transform"}});
         f.value)
         info.imu_to_sensor_transform = mat4(f);
+}
+
+}  // namespace
+
+SensorInfo parse_metadata(const std::string& json_text) {
+    const json root = parse_root(json_text);
+    const Sections s = sections(root);
+    SensorInfo info;
+    const int mode_cols = read_identity(s, info);
+    const Field alt =
+        find({{s.bi, "beam_intrinsics.beam_altitude_angles"}, {s.r, "beam_altitude_angles"}});
+    const Field az =
+        find({{s.bi, "beam_intrinsics.beam_azimuth_angles"}, {s.r, "beam_azimuth_angles"}});
+    if (!alt.value) fail(alt.name, "is missing");
+    if (!az.value) fail(az.name, "is missing");
+    info.beam_altitude_angles = numbers(alt);
+    info.beam_azimuth_angles = numbers(az);
+    read_data_format(s, mode_cols, info);
+    check_shape(s, alt, az, info);
+    read_udp(s, info);
+    read_transforms(s, info);
     return info;
 }
 

@@ -2,18 +2,16 @@
 #include "persontrack/ouster/packet_format.h"
 
 #include <array>
-#include <cstring>
+#include <boost/endian/conversion.hpp>
 
 namespace persontrack::ouster {
 
 namespace {
 
-template <typename T>
-T load(const uint8_t* p) {
-    T v;
-    std::memcpy(&v, p, sizeof(T));  // packets are little-endian, as is every target we build for
-    return v;
-}
+// Packets are little-endian (Boost.Endian: a plain load on every target we build for).
+inline uint16_t le16(const uint8_t* p) { return boost::endian::load_little_u16(p); }
+inline uint32_t le32(const uint8_t* p) { return boost::endian::load_little_u32(p); }
+inline uint64_t le64(const uint8_t* p) { return boost::endian::load_little_u64(p); }
 
 size_t channel_size(LidarProfile profile) {
     switch (profile) {
@@ -30,6 +28,22 @@ size_t channel_size(LidarProfile profile) {
 }
 
 }  // namespace
+
+const FieldLayout* field_by_name(const ChannelLayout& l, const std::string& name) {
+    static const std::pair<const char*, FieldLayout ChannelLayout::*> names[] = {
+        {"RANGE", &ChannelLayout::range},
+        {"RANGE2", &ChannelLayout::range2},
+        {"SIGNAL", &ChannelLayout::signal},
+        {"SIGNAL2", &ChannelLayout::signal2},
+        {"REFLECTIVITY", &ChannelLayout::reflectivity},
+        {"REFLECTIVITY2", &ChannelLayout::reflectivity2},
+        {"NEAR_IR", &ChannelLayout::near_ir},
+        {"FLAGS", &ChannelLayout::flags},
+        {"FLAGS2", &ChannelLayout::flags2}};
+    for (const auto& [n, member] : names)
+        if (name == n) return &(l.*member);
+    return nullptr;
+}
 
 PacketFormat make_packet_format(LidarProfile profile, int pixels_per_column, int columns_per_packet,
                                 int columns_per_frame) {
@@ -74,10 +88,10 @@ bool profile_for_packet_size(size_t size, int pixels_per_column, int columns_per
 LidarPacketHeader read_packet_header(const PacketFormat& pf, const uint8_t* packet) {
     LidarPacketHeader h;
     if (pf.profile == LidarProfile::Legacy) return h;
-    h.packet_type = load<uint16_t>(packet + 0);
-    h.frame_id = load<uint16_t>(packet + 2);
-    h.init_id = load<uint32_t>(packet + 4) & 0x00ffffffu;
-    h.prod_sn = load<uint64_t>(packet + 7) & 0x000000ffffffffffull;
+    h.packet_type = le16(packet + 0);
+    h.frame_id = le16(packet + 2);
+    h.init_id = le32(packet + 4) & 0x00ffffffu;
+    h.prod_sn = le64(packet + 7) & 0x000000ffffffffffull;
     h.alert_flags = packet[12];
     h.countdown_thermal_shutdown = packet[16];
     h.countdown_shot_limiting = packet[17];
@@ -90,23 +104,23 @@ const uint8_t* nth_col(const PacketFormat& pf, int n, const uint8_t* packet) {
     return packet + pf.packet_header_size + size_t(n) * pf.col_size;
 }
 
-uint64_t col_timestamp(const PacketFormat&, const uint8_t* col) { return load<uint64_t>(col); }
+uint64_t col_timestamp(const PacketFormat&, const uint8_t* col) { return le64(col); }
 
 uint16_t col_measurement_id(const PacketFormat&, const uint8_t* col) {
-    return load<uint16_t>(col + 8);
+    return le16(col + 8);
 }
 
 uint32_t col_status(const PacketFormat& pf, const uint8_t* col) {
-    if (pf.profile == LidarProfile::Legacy) return load<uint32_t>(col + pf.col_size - 4);
-    return load<uint16_t>(col + 10);
+    if (pf.profile == LidarProfile::Legacy) return le32(col + pf.col_size - 4);
+    return le16(col + 10);
 }
 
 uint16_t col_frame_id(const PacketFormat& pf, const uint8_t* col) {
-    return pf.profile == LidarProfile::Legacy ? load<uint16_t>(col + 10) : 0;
+    return pf.profile == LidarProfile::Legacy ? le16(col + 10) : 0;
 }
 
 uint32_t col_encoder(const PacketFormat& pf, const uint8_t* col) {
-    return pf.profile == LidarProfile::Legacy ? load<uint32_t>(col + 12) : 0;
+    return pf.profile == LidarProfile::Legacy ? le32(col + 12) : 0;
 }
 
 namespace {
@@ -135,7 +149,7 @@ uint64_t crc64(const uint8_t* data, size_t size) {
     uint64_t crc = ~0ull;
     size_t i = 0;
     for (; i + 8 <= size; i += 8) {
-        crc ^= load<uint64_t>(data + i);
+        crc ^= le64(data + i);
         crc = t[7][crc & 0xff] ^ t[6][(crc >> 8) & 0xff] ^ t[5][(crc >> 16) & 0xff] ^
               t[4][(crc >> 24) & 0xff] ^ t[3][(crc >> 32) & 0xff] ^ t[2][(crc >> 40) & 0xff] ^
               t[1][(crc >> 48) & 0xff] ^ t[0][crc >> 56];
@@ -147,7 +161,7 @@ uint64_t crc64(const uint8_t* data, size_t size) {
 bool packet_crc_ok(const PacketFormat& pf, const uint8_t* packet, size_t size) {
     if (pf.profile == LidarProfile::Legacy || size < 8 || size != pf.lidar_packet_size)
         return false;
-    return crc64(packet, size - 8) == load<uint64_t>(packet + size - 8);
+    return crc64(packet, size - 8) == le64(packet + size - 8);
 }
 
 }  // namespace persontrack::ouster

@@ -3,22 +3,15 @@
 #include "persontrack/ouster/scan_batcher.h"
 
 #include <algorithm>
+#include <boost/endian/conversion.hpp>
 #include <cstring>
 
 namespace persontrack::ouster {
 
 namespace {
 
-inline uint32_t load32(const uint8_t* p) {
-    uint32_t v;
-    std::memcpy(&v, p, 4);
-    return v;
-}
-inline uint16_t load16(const uint8_t* p) {
-    uint16_t v;
-    std::memcpy(&v, p, 2);
-    return v;
-}
+inline uint32_t load32(const uint8_t* p) { return boost::endian::load_little_u32(p); }
+inline uint16_t load16(const uint8_t* p) { return boost::endian::load_little_u16(p); }
 
 // Pointers to one image row, offset to the first column being written.
 struct Row {
@@ -46,38 +39,37 @@ Row row_at(LidarScan& s, size_t i) {
             dual ? s.flags2.data() + i : nullptr};
 }
 
-// One pixel's channel block -> element x of row r (bit layouts per ouster_client parsing.cpp,
-// checked against the SDK digests).
+// A field through the profile's layout table; the layout is a compile-time constant, so this
+// folds into the same loads and masks as hand-written code.
+template <LidarProfile P, FieldLayout ChannelLayout::*M>
+inline uint32_t field(const uint8_t* p) {
+    constexpr FieldLayout F = channel_layout(P).*M;
+    static_assert(F.bytes == 1 || F.bytes == 2 || F.bytes == 4, "a field of the profile");
+    const uint32_t v = F.bytes == 4   ? load32(p + F.offset)
+                       : F.bytes == 2 ? load16(p + F.offset)
+                                      : p[F.offset];
+    return ((v >> F.shift) & F.mask) << F.scale;
+}
+
+// One pixel's channel block -> element x of row r (packet_format.h's layout table, checked
+// against the SDK digests).
 template <LidarProfile P>
 inline void decode_px(const uint8_t* p, const Row& r, int x) {
-    if constexpr (P == LidarProfile::Legacy) {
-        r.range[x] = load32(p) & 0x000fffffu;
-        r.flags[x] = p[3] >> 4;
-        r.refl[x] = p[4];  // FW 1.x sent a u16 here; the SDK keeps its low byte
-        r.signal[x] = load16(p + 6);
-        r.nir[x] = load16(p + 8);
-    } else if constexpr (P == LidarProfile::RNG19_RFL8_SIG16_NIR16) {
-        r.range[x] = load32(p) & 0x0007ffffu;
-        r.flags[x] = p[2] >> 3;
-        r.refl[x] = p[4];
-        r.signal[x] = load16(p + 6);
-        r.nir[x] = load16(p + 8);
-    } else if constexpr (P == LidarProfile::RNG15_RFL8_NIR8) {
-        r.range[x] = uint32_t(load16(p) & 0x7fffu) << 3;  // 8 mm units
-        r.flags[x] = p[1] >> 7;
-        r.refl[x] = p[2];
+    using L = ChannelLayout;
+    constexpr const ChannelLayout& layout = channel_layout(P);
+    r.range[x] = field<P, &L::range>(p);
+    r.flags[x] = uint8_t(field<P, &L::flags>(p));
+    r.refl[x] = uint8_t(field<P, &L::reflectivity>(p));
+    r.nir[x] = uint16_t(field<P, &L::near_ir>(p));
+    if constexpr (layout.signal.bytes > 0)
+        r.signal[x] = uint16_t(field<P, &L::signal>(p));
+    else
         r.signal[x] = 0;
-        r.nir[x] = uint16_t(p[3]) << 4;
-    } else {
-        r.range[x] = load32(p) & 0x0007ffffu;
-        r.flags[x] = p[2] >> 3;
-        r.refl[x] = p[3];
-        r.range2[x] = load32(p + 4) & 0x0007ffffu;
-        r.flags2[x] = p[6] >> 3;
-        r.refl2[x] = p[7];
-        r.signal[x] = load16(p + 8);
-        r.signal2[x] = load16(p + 10);
-        r.nir[x] = load16(p + 12);
+    if constexpr (layout.range2.bytes > 0) {
+        r.range2[x] = field<P, &L::range2>(p);
+        r.flags2[x] = uint8_t(field<P, &L::flags2>(p));
+        r.refl2[x] = uint8_t(field<P, &L::reflectivity2>(p));
+        r.signal2[x] = uint16_t(field<P, &L::signal2>(p));
     }
 }
 

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 
 #include "persontrack/ouster/sensor_info.h"
 
@@ -22,6 +23,55 @@ struct PacketFormat {
     size_t lidar_packet_size = 0;
     bool dual = false;
 };
+
+// One field of a pixel's channel block: `bytes` little-endian bytes at `offset`, then
+// (value >> shift) & mask, then << scale (RNG15 ranges count 8 mm). bytes 0: not in the profile.
+struct FieldLayout {
+    uint8_t offset = 0, bytes = 0, shift = 0, scale = 0;
+    uint32_t mask = 0;
+};
+
+// The one table of each profile's pixel layout (ouster_client parsing.cpp), used by the
+// batcher's decoder and the digest alike.
+struct ChannelLayout {
+    FieldLayout range, range2, signal, signal2, reflectivity, reflectivity2, near_ir, flags, flags2;
+    int raw_words = 0;  // 32-bit words per pixel block the SDK digests as RAW32_WORDn (0: LEGACY)
+};
+
+inline constexpr ChannelLayout kLegacyLayout{
+    {0, 4, 0, 0, 0x000fffff}, {}, {6, 2, 0, 0, 0xffff}, {}, {4, 1, 0, 0, 0xff},  // FW 1.x: u16
+    {}, {8, 2, 0, 0, 0xffff}, {3, 1, 4, 0, 0x0f}, {}, 0};
+inline constexpr ChannelLayout kRng19Layout{
+    {0, 4, 0, 0, 0x0007ffff}, {}, {6, 2, 0, 0, 0xffff}, {}, {4, 1, 0, 0, 0xff},
+    {}, {8, 2, 0, 0, 0xffff}, {2, 1, 3, 0, 0x1f}, {}, 3};
+inline constexpr ChannelLayout kRng15Layout{
+    {0, 2, 0, 3, 0x7fff}, {}, {}, {}, {2, 1, 0, 0, 0xff}, {}, {3, 1, 0, 4, 0xff}, {1, 1, 7, 0, 0x01},
+    {}, 1};
+inline constexpr ChannelLayout kDualLayout{
+    {0, 4, 0, 0, 0x0007ffff}, {4, 4, 0, 0, 0x0007ffff}, {8, 2, 0, 0, 0xffff},
+    {10, 2, 0, 0, 0xffff},    {3, 1, 0, 0, 0xff},       {7, 1, 0, 0, 0xff},
+    {12, 2, 0, 0, 0xffff},    {2, 1, 3, 0, 0x1f},       {6, 1, 3, 0, 0x1f},
+    4};
+
+constexpr const ChannelLayout& channel_layout(LidarProfile p) {
+    switch (p) {
+        case LidarProfile::Legacy: return kLegacyLayout;
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16: return kRng19Layout;
+        case LidarProfile::RNG15_RFL8_NIR8: return kRng15Layout;
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL: return kDualLayout;
+    }
+    return kLegacyLayout;
+}
+
+// A field's value from the pixel block at px (0 when the profile has no such field).
+inline uint32_t read_field(const FieldLayout& f, const uint8_t* px) {
+    uint32_t v = 0;
+    for (int i = f.bytes - 1; i >= 0; --i) v = (v << 8) | px[f.offset + i];
+    return ((v >> f.shift) & f.mask) << f.scale;
+}
+
+// The layout field of an SDK field name ("RANGE", "FLAGS2", ...); nullptr for RAW32_WORDn.
+const FieldLayout* field_by_name(const ChannelLayout& layout, const std::string& name);
 
 PacketFormat make_packet_format(LidarProfile profile, int pixels_per_column, int columns_per_packet,
                                 int columns_per_frame);
