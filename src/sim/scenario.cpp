@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -73,11 +74,50 @@ struct Ctx {
     }
 };
 
+void parse_motion(const Ctx& cx, const YAML::Node& n, SensorMotion& m) {
+    cx.only(n, "sensor.motion", {"turns", "vibration"});
+    if (n["turns"]) {
+        if (!n["turns"].IsSequence()) cx.fail(n["turns"], "sensor.motion.turns", "expected a list");
+        for (const auto& d : n["turns"]) {
+            cx.only(d, "sensor.motion.turns[]", {"at", "over", "yaw", "pitch", "roll"});
+            const std::string f = "sensor.motion.turns.";
+            if (!d["at"]) cx.fail(d, f + "at", "missing");
+            SensorTurn t;
+            cx.opt(d, "at", t.at, f);
+            cx.opt(d, "over", t.over, f);
+            cx.opt(d, "yaw", t.yaw_deg, f);
+            cx.opt(d, "pitch", t.pitch_deg, f);
+            cx.opt(d, "roll", t.roll_deg, f);
+            if (t.over < 0) cx.fail(d["over"], f + "over", "must be >= 0");
+            for (double a : {t.yaw_deg, t.pitch_deg, t.roll_deg})
+                if (std::abs(a) > 90) cx.fail(d, f + "yaw/pitch/roll", "-90..90 degrees");
+            m.turns.push_back(t);
+        }
+    }
+    if (n["vibration"]) {
+        const YAML::Node& v = n["vibration"];
+        const std::string f = "sensor.motion.vibration.";
+        cx.only(v, "sensor.motion.vibration", {"amplitude", "frequency", "from", "to"});
+        SensorVibration& vb = m.vibration;
+        cx.opt(v, "amplitude", vb.amplitude_deg, f);
+        cx.opt(v, "frequency", vb.frequency_hz, f);
+        cx.opt(v, "from", vb.from, f);
+        cx.opt(v, "to", vb.to, f);
+        if (vb.amplitude_deg < 0 || vb.amplitude_deg > 10)
+            cx.fail(v["amplitude"], f + "amplitude", "0..10 degrees");
+        if (!(vb.frequency_hz > 0 && vb.frequency_hz <= 200))
+            cx.fail(v["frequency"], f + "frequency", "0 < Hz <= 200");
+        if (!(vb.to > vb.from)) cx.fail(v["to"] ? v["to"] : v, f + "to", "must be > from");
+    }
+}
+
 void parse_sensor(const Ctx& cx, const YAML::Node& n, SensorSpec& s) {
-    cx.only(n, "sensor",
-            {"metadata", "lidar_mode", "profile", "position", "height", "yaw", "pitch", "roll",
-             "azimuth_window", "range_noise", "min_range", "max_range", "dropout", "accel_noise_g",
-             "gyro_noise_dps", "frame_id_start", "time_start", "init_id", "prod_sn"});
+    cx.only(n, "sensor", {"metadata",       "lidar_mode",    "profile",        "position",
+                          "height",         "yaw",           "pitch",          "roll",
+                          "azimuth_window", "range_noise",   "min_range",      "max_range",
+                          "dropout",        "accel_noise_g", "gyro_noise_dps", "frame_id_start",
+                          "time_start",     "init_id",       "prod_sn",        "motion"});
+    if (n["motion"]) parse_motion(cx, n["motion"], s.motion);
     cx.opt(n, "metadata", s.metadata, "sensor.");
     cx.opt(n, "lidar_mode", s.lidar_mode, "sensor.");
     cx.opt(n, "profile", s.profile, "sensor.");

@@ -16,6 +16,7 @@
 #include "persontrack/sim/packet_encoder.h"
 #include "persontrack/sim/rng.h"
 #include "persontrack/sim/sensor_model.h"
+#include "persontrack/sim/sensor_motion.h"
 
 namespace persontrack::sim {
 
@@ -54,8 +55,10 @@ struct Simulator::State {
     Timeline tl;
     int w = 0, h = 0, frames = 0;
     uint64_t period_ns = 0, start_ns = 0;
-    Frame3 pose;  // sensor -> room
+    Frame3 mount;  // sensor -> room as mounted
+    Frame3 pose;   // sensor -> room this frame (the mount unless the sensor moves)
     V3 pose_t;
+    double yaw_now = 0;              // rad, the sensor's heading in the room, for truth headings
     std::vector<V3> ray_o, ray_d;    // room frame
     std::vector<V3> ray_os, ray_ds;  // sensor frame (for hit points)
     std::vector<uint16_t> ray_bin;
@@ -77,6 +80,9 @@ struct Simulator::State {
     void build_bins(const std::vector<Group>& groups, Bins& bins) const;
     void setup();
     int mat(const std::string& name) const;  // material index, 0 for unknown
+    void aim_ray(size_t i, const Frame3& r);
+    void imu_datagrams(int index, std::vector<io::UdpDatagram>& out) const;
+    void follow_sensor(double t_frame);
     // Steps of Simulator::frame.
     void close_group(uint32_t begin, const TruthBox& b);
     ObjectTruth to_truth(const TruthBox& b, int id, const std::string& kind,
@@ -133,8 +139,9 @@ void Simulator::State::setup() {
     frames = int(std::lround(sc.duration * info.frames_per_second));
     period_ns = 1000000000ull / uint64_t(info.frames_per_second);
     start_ns = uint64_t(std::llround(sc.sensor.time_start_s * 1e9));
-    pose = ypr_frame(deg2rad(sc.sensor.yaw_deg), deg2rad(sc.sensor.pitch_deg),
-                     deg2rad(sc.sensor.roll_deg));
+    mount = ypr_frame(deg2rad(sc.sensor.yaw_deg), deg2rad(sc.sensor.pitch_deg),
+                      deg2rad(sc.sensor.roll_deg));
+    pose = mount;
     pose_t = {sc.sensor.position[0], sc.sensor.position[1], sc.sensor.height};
 
     in_window.assign(size_t(w), 0);
@@ -153,10 +160,9 @@ void Simulator::State::setup() {
                    lut.direction[3 * i + 2] * 1000};  // LUT is metres per mm of range
         ray_os[i] = {lut.offset[3 * i], lut.offset[3 * i + 1], lut.offset[3 * i + 2]};
         ray_ds[i] = normalized(d);
-        ray_o[i] = pose_t + pose.to_world(ray_os[i]);
-        ray_d[i] = normalized(pose.to_world(ray_ds[i]));
-        ray_bin[i] = uint16_t(bin_of(std::atan2(ray_d[i].y, ray_d[i].x)));
+        aim_ray(i, pose);
     }
+    yaw_now = deg2rad(sc.sensor.yaw_deg);
     // Column 0's azimuth along the beam closest to the optical axis.
     int r0 = 0;
     for (int r = 1; r < h; ++r)
@@ -187,6 +193,60 @@ void Simulator::State::setup() {
         static_groups.push_back(g);
     }
     build_bins(static_groups, static_bins);
+}
+
+// IMU at 100 Hz: gravity seen through the sensor's tilt and its rotation rate (when it moves),
+// plus white noise.
+void Simulator::State::imu_datagrams(int index, std::vector<io::UdpDatagram>& out) const {
+    const uint64_t t0 = start_ns + uint64_t(index) * period_ns, t1 = t0 + period_ns;
+    const bool moves = sc.sensor.motion.any();
+    const V3 rest = mount.to_local({0, 0, 1});  // accelerometer reads +1 g up at rest
+    for (uint64_t t = (t0 + kImuPeriodNs - 1) / kImuPeriodNs * kImuPeriodNs; t < t1;
+         t += kImuPeriodNs) {
+        const double ts = double(t - start_ns) * 1e-9;  // scenario time
+        const V3 g = moves ? sensor_accel_g(sc.sensor, ts) : rest;
+        const V3 rate = moves ? sensor_gyro_dps(sc.sensor, ts) : V3{};
+        Rng rng(mix_seed(opt.seed, t / kImuPeriodNs, 2));
+        ouster::ImuSample smp;
+        smp.sys_timestamp_ns = t + 20000;
+        smp.accel_timestamp_ns = t;
+        smp.gyro_timestamp_ns = t;
+        const double an = sc.sensor.accel_noise_g, gn = sc.sensor.gyro_noise_dps;
+        smp.accel_g[0] = float(g.x + an * rng.normal());
+        smp.accel_g[1] = float(g.y + an * rng.normal());
+        smp.accel_g[2] = float(g.z + an * rng.normal());
+        const double rates[3] = {rate.x, rate.y, rate.z};
+        for (int k = 0; k < 3; ++k) {  // a still sensor's reading is the noise alone (bit for bit)
+            const double noise = gn * rng.normal();
+            smp.gyro_dps[k] = float(moves ? rates[k] + noise : noise);
+        }
+        io::UdpDatagram d;
+        d.timestamp_ns = opt.host_epoch_ns + t + kLatencyNs;
+        d.src_ip = opt.src_ip;
+        d.dst_ip = opt.dst_ip;
+        d.src_port = uint16_t(info.udp_port_imu);
+        d.dst_port = uint16_t(info.udp_port_imu);
+        d.payload.resize(ouster::kImuPacketSize);
+        ouster::write_imu_packet(smp, d.payload.data());
+        out.push_back(std::move(d));
+    }
+}
+
+void Simulator::State::aim_ray(size_t i, const Frame3& r) {
+    ray_o[i] = pose_t + r.to_world(ray_os[i]);
+    ray_d[i] = normalized(r.to_world(ray_ds[i]));
+    ray_bin[i] = uint16_t(bin_of(std::atan2(ray_d[i].y, ray_d[i].x)));
+}
+
+// A moving sensor: each column's rays leave with the pose at that column's firing time.
+void Simulator::State::follow_sensor(double t_frame) {
+    pose = sensor_pose(sc.sensor, t_frame);
+    yaw_now = std::atan2(pose.ax.y, pose.ax.x);
+    const double col_s = 1.0 / (double(w) * info.frames_per_second);
+    for (int c = 0; c < w; ++c) {
+        const Frame3 r = sensor_pose(sc.sensor, t_frame + c * col_s);
+        for (int row = 0; row < h; ++row) aim_ray(size_t(row) * w + c, r);
+    }
 }
 
 double Simulator::State::scan_time(double t_frame, double x, double y) const {
@@ -310,7 +370,7 @@ ObjectTruth Simulator::State::to_truth(const TruthBox& b, int id, const std::str
     o.width = b.width;
     o.length = b.length;
     o.height = b.height;
-    double hd = b.heading - deg2rad(sc.sensor.yaw_deg);
+    double hd = b.heading - yaw_now;
     hd = std::atan2(std::sin(hd), std::cos(hd));
     o.heading = hd;
     o.pose = pose_name;
@@ -485,6 +545,7 @@ void Simulator::frame(int index, SimFrame& out) {
     out.truth.frame_id = uint16_t((s.sc.sensor.frame_id_start + index) & 0xffff);
     out.truth.sensor_time_ns = frame_ns;
     // Moving things, each posed at the moment the sweep passes over it (rolling shutter).
+    if (s.sc.sensor.motion.any()) s.follow_sensor(t_frame);
     s.dyn_prims.clear();
     s.dyn_groups.clear();
     const std::vector<int> prop_holder = s.place_props(t_frame);
@@ -517,31 +578,7 @@ std::vector<io::UdpDatagram> Simulator::datagrams(const SimFrame& f) const {
         d.payload = packets[k];
         out.push_back(std::move(d));
     }
-    // IMU: gravity seen through the mounting tilt, plus white noise, at 100 Hz.
-    const uint64_t t0 = s.start_ns + uint64_t(f.index) * s.period_ns, t1 = t0 + s.period_ns;
-    const V3 g = s.pose.to_local({0, 0, 1});  // accelerometer reads +1 g up at rest
-    for (uint64_t t = (t0 + kImuPeriodNs - 1) / kImuPeriodNs * kImuPeriodNs; t < t1;
-         t += kImuPeriodNs) {
-        Rng rng(mix_seed(s.opt.seed, t / kImuPeriodNs, 2));
-        ouster::ImuSample smp;
-        smp.sys_timestamp_ns = t + 20000;
-        smp.accel_timestamp_ns = t;
-        smp.gyro_timestamp_ns = t;
-        const double an = s.sc.sensor.accel_noise_g, gn = s.sc.sensor.gyro_noise_dps;
-        smp.accel_g[0] = float(g.x + an * rng.normal());
-        smp.accel_g[1] = float(g.y + an * rng.normal());
-        smp.accel_g[2] = float(g.z + an * rng.normal());
-        for (float& v : smp.gyro_dps) v = float(gn * rng.normal());
-        io::UdpDatagram d;
-        d.timestamp_ns = s.opt.host_epoch_ns + t + kLatencyNs;
-        d.src_ip = s.opt.src_ip;
-        d.dst_ip = s.opt.dst_ip;
-        d.src_port = uint16_t(s.info.udp_port_imu);
-        d.dst_port = uint16_t(s.info.udp_port_imu);
-        d.payload.resize(ouster::kImuPacketSize);
-        ouster::write_imu_packet(smp, d.payload.data());
-        out.push_back(std::move(d));
-    }
+    s.imu_datagrams(f.index, out);
     std::stable_sort(out.begin(), out.end(),
                      [](const io::UdpDatagram& a, const io::UdpDatagram& b) {
                          return a.timestamp_ns < b.timestamp_ns;

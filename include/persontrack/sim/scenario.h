@@ -18,6 +18,24 @@ struct ScenarioError : std::runtime_error {
 
 using P2 = std::array<double, 2>;
 
+// The sensor bumped or re-aimed: a smooth rotation by these angles from `at` over `over` seconds.
+struct SensorTurn {
+    double at = 0, over = 0.5;                        // s
+    double yaw_deg = 0, pitch_deg = 0, roll_deg = 0;  // added to the mounting angles
+};
+
+// A vibrating mount: the sensor's axis circles with this angular amplitude (pitch and yaw).
+struct SensorVibration {
+    double amplitude_deg = 0, frequency_hz = 10;
+    double from = 0, to = 1e9;  // s
+};
+
+struct SensorMotion {
+    std::vector<SensorTurn> turns;
+    SensorVibration vibration;
+    bool any() const { return !turns.empty() || vibration.amplitude_deg > 0; }
+};
+
 struct SensorSpec {
     std::string metadata = "builtin:OS-1-32";  // or a metadata JSON path (relative to the file)
     std::string lidar_mode = "1024x10";        // 512x10, 512x20, 1024x10, 1024x20, 2048x10
@@ -37,6 +55,7 @@ struct SensorSpec {
     double time_start_s = 100.0;  // sensor clock at frame 0 (TIME_FROM_INTERNAL_OSC)
     uint32_t init_id = 7340033;
     std::string prod_sn = "992101000280";
+    SensorMotion motion;  // none by default: the sensor stays as mounted
 };
 
 enum class Wall : uint8_t { South, North, West, East };  // y=0, y=W, x=0, x=L

@@ -1,0 +1,56 @@
+// Sensor motion: smooth turns (s-curve over their duration) and a circular angular wobble.
+#include "persontrack/sim/sensor_motion.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace persontrack::sim {
+
+namespace {
+
+struct Angles {  // degrees
+    double yaw = 0, pitch = 0, roll = 0;
+};
+
+double smoothstep(double x) {
+    x = std::clamp(x, 0.0, 1.0);
+    return x * x * (3 - 2 * x);
+}
+
+Angles angles_at(const SensorSpec& s, double t) {
+    Angles a{s.yaw_deg, s.pitch_deg, s.roll_deg};
+    for (const SensorTurn& turn : s.motion.turns) {
+        const double u = turn.over > 0 ? smoothstep((t - turn.at) / turn.over) : t >= turn.at;
+        a.yaw += turn.yaw_deg * u;
+        a.pitch += turn.pitch_deg * u;
+        a.roll += turn.roll_deg * u;
+    }
+    const SensorVibration& v = s.motion.vibration;
+    if (v.amplitude_deg > 0 && t >= v.from && t < v.to) {
+        // Pitch and yaw in quadrature: the beam axis circles, as on a wobbling pole.
+        const double ph = 2 * kPi * v.frequency_hz * (t - v.from);
+        a.pitch += v.amplitude_deg * std::sin(ph);
+        a.yaw += v.amplitude_deg * (1 - std::cos(ph));
+    }
+    return a;
+}
+
+}  // namespace
+
+Frame3 sensor_pose(const SensorSpec& s, double t) {
+    const Angles a = angles_at(s, t);
+    return ypr_frame(deg2rad(a.yaw), deg2rad(a.pitch), deg2rad(a.roll));
+}
+
+V3 sensor_gyro_dps(const SensorSpec& s, double t) {
+    // Body rate from two nearby poses: R(t)^T R(t + dt) ~ I + [w]x dt.
+    constexpr double dt = 1e-5;
+    const Frame3 a = sensor_pose(s, t), b = sensor_pose(s, t + dt);
+    const V3 bx = a.to_local(b.ax), by = a.to_local(b.ay), bz = a.to_local(b.az);
+    const double k = 180.0 / kPi / dt;
+    return {0.5 * (by.z - bz.y) * k, 0.5 * (bz.x - bx.z) * k, 0.5 * (bx.y - by.x) * k};
+}
+
+V3 sensor_accel_g(const SensorSpec& s, double t) { return sensor_pose(s, t).to_local({0, 0, 1}); }
+
+}  // namespace persontrack::sim
