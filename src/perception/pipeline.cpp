@@ -16,6 +16,7 @@
 #include "persontrack/perception/segmentation.h"
 #include "persontrack/perception/supervoxel.h"
 #include "persontrack/perception/tracker.h"
+#include "persontrack/perception/view_motion.h"
 
 namespace persontrack::perception {
 
@@ -73,11 +74,13 @@ struct Pipeline::Impl {
     std::vector<RoiSphere> rois;  // predicted by the last scan's tracking for this one (4.5.3)
     VoxelScratch scratch;         // buffers kept between scans: voxelization allocates nothing
     VoxelSet voxels;
+    ViewMotion view_motion;  // the sensor bumped or moving (issue 20)
 
     explicit Impl(const PipelineParams& p)
         : params(p),
           background(p.background, p.voxel, p.tracker.roi_radius_m, p.frame_period_s),
-          tracker(p.tracker, p.frame_period_s) {}
+          tracker(p.tracker, p.frame_period_s),
+          view_motion(p.view_motion) {}
 
     FrameResult process(const ScanPoints& scan) {
         Stopwatch total;
@@ -86,7 +89,8 @@ struct Pipeline::Impl {
         out.sensor_time_ns = scan.sensor_time_ns;
         if (!has_image(scan)) return out;
         if (scene.geom.valid() && (scene.geom.w != scan.w || scene.geom.h != scan.h))
-            forget();  // another lidar mode
+            forget();                           // another lidar mode
+        if (view_moves(scan, out)) return out;  // no tracks until the view is still again
 
         const Detection found = background.needs_creation() ? detect_whole_scan(scan, out)
                                                             : detect_moving_objects(scan, out);
@@ -213,8 +217,18 @@ struct Pipeline::Impl {
         background.hold_unmoved_new_tracks(tracker.tracks(), out.tracks);
     }
 
+    // While the view moves nothing is tracked; once it is still, a background of the new view.
+    bool view_moves(const ScanPoints& scan, FrameResult& out) {
+        const ViewMotionResult v = view_motion.update(scan.range_m);
+        out.view_moving = v.moving;
+        out.view_moves = v.moves;
+        if (v.started || v.settled) forget();
+        return v.moving;
+    }
+
     void set_params(const PipelineParams& p) {
         params = p;
+        view_motion.set_params(p.view_motion);
         tracker.set_params(p.tracker, p.frame_period_s);
         background.set_params(p.background, p.voxel, p.tracker.roi_radius_m, p.frame_period_s);
     }
@@ -235,6 +249,10 @@ Pipeline& Pipeline::operator=(Pipeline&&) noexcept = default;
 
 FrameResult Pipeline::process(const ScanPoints& scan) { return impl_->process(scan); }
 void Pipeline::set_params(const PipelineParams& params) { impl_->set_params(params); }
-void Pipeline::reset() { impl_->forget(); }
+void Pipeline::add_imu(const ImuReading& reading) { impl_->view_motion.add_imu(reading); }
+void Pipeline::reset() {
+    impl_->forget();
+    impl_->view_motion.reset();
+}
 
 }  // namespace persontrack::perception

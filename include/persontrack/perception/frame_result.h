@@ -76,6 +76,8 @@ struct FrameResult {
     int objects = 0;
     int persons = 0;            // objects classified person this scan
     int background_voxels = 0;  // size of the background model
+    bool view_moving = false;   // the sensor's view moves: no tracks until it is still again
+    int view_moves = 0;         // times the view began to move since the start
     DebugFrame debug;           // filled only when PipelineParams::debug
 };
 

@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "persontrack/perception/view_motion.h"
+
 namespace persontrack::perception {
 
 // Where a track is expected next: its last shift per scan (the thesis), a least-squares fit over
@@ -177,7 +179,8 @@ struct PipelineParams {
     bool report_tentative = false;            // also fill FrameResult::tentative
     bool roi_skip_background_surface = true;  // ROIs add points in front of the background only
     float roi_surface_margin = 0.15f;  // m a ROI point must lie in front of the background surface
-    bool debug = false;  // fill FrameResult::debug (objects, voxels, votes, point labels)
+    bool debug = false;            // fill FrameResult::debug (objects, voxels, votes, point labels)
+    ViewMotionParams view_motion;  // telling that the sensor itself moves (view_motion.h)
 };
 
 // "paper" reproduces the method as written; "default" is the best-measured configuration.

@@ -18,6 +18,8 @@ public:
     Pipeline& operator=(Pipeline&&) noexcept;
 
     FrameResult process(const ScanPoints& scan);
+    // An IMU sample, in arrival order between scans: it helps tell that the sensor moves.
+    void add_imu(const ImuReading& reading);
     // Takes new settings (SIGHUP); keeps tracks and the background model where possible.
     void set_params(const PipelineParams& params);
     // Forgets background and tracks (sensor restart).
