@@ -93,8 +93,13 @@ void Daemon::State::start_input() {
 
 void Daemon::State::on_imu(const uint8_t* data, size_t size) {
     const bool ok = ouster::imu_packet_plausible(data, size);
+    const auto sample = ok ? ouster::parse_imu_packet(data, size) : std::nullopt;
     std::lock_guard<std::mutex> lock(input_mutex);
-    ++(ok ? input.imu_packets : input.imu_bad);
+    ++(sample ? input.imu_packets : input.imu_bad);
+    if (!sample) return;
+    if (imu_samples.size() >= 512)  // a stalled worker: keep the newest second of samples
+        imu_samples.erase(imu_samples.begin(), imu_samples.begin() + 256);
+    imu_samples.push_back(*sample);
 }
 
 void Daemon::State::on_lidar(const uint8_t* data, size_t size, uint64_t rx_ns) {

@@ -101,6 +101,8 @@ std::string daemon_status_line(const StatusInputs& s) {
     j["timestamp_mode"] = s.timestamp_mode.empty() ? "unknown" : s.timestamp_mode;
     j["source"] = s.source;
     j["last_packet_age_s"] = std::round(s.last_packet_age_s * 1000) / 1000;
+    j["view_moving"] = s.view_moving;
+    j["view_moves"] = s.view_moves;
     return j.dump();
 }
 

@@ -21,6 +21,7 @@
 #include "persontrack/daemon/daemon.h"
 #include "persontrack/daemon/latest_queue.h"
 #include "persontrack/io/udp_receiver.h"
+#include "persontrack/ouster/imu_packet.h"
 #include "persontrack/ouster/lidar_scan.h"
 #include "persontrack/ouster/mode_check.h"
 #include "persontrack/ouster/scan_batcher.h"
@@ -76,8 +77,9 @@ struct Daemon::State {
     std::atomic<bool> refetching{false};
 
     std::mutex input_mutex;
-    InputCounters input;                     // guarded by input_mutex
-    std::atomic<int64_t> last_packet_ns{0};  // steady clock, for "no data" errors
+    InputCounters input;                         // guarded by input_mutex
+    std::vector<ouster::ImuSample> imu_samples;  // for the worker's view-motion check; input_mutex
+    std::atomic<int64_t> last_packet_ns{0};      // steady clock, for "no data" errors
     std::atomic<bool> replay_done{false};
 
     LatestQueue<ScanItem> queue;

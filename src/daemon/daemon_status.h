@@ -19,6 +19,8 @@ struct StatusInputs {
     double latency_ms_mean = 0, latency_ms_max = 0, pipeline_ms_median = 0, pipeline_ms_max = 0;
     int clients = 0, tracks = 0, columns_per_packet = 16;
     bool background_ready = false;
+    bool view_moving = false;  // the sensor's view moves (issue 20): no tracks meanwhile
+    int view_moves = 0;        // times it began to move since the start
     std::string timestamp_mode, source;
     double last_packet_age_s = 0;  // since the last datagram on the lidar port (or the start)
 };

@@ -171,6 +171,7 @@ private:
     void process_scan(const ScanItem& item) {
         follow_geometry(item.generation);
         if (!tracker_.fits(item.scan)) return;
+        feed_imu();
         const TrackedScan t = tracker_.track(item.scan, [&](double) {
             const double latency = ms_between(item.complete, Steady::now());
             return FrameStamp{host_ns(), latency};
@@ -189,6 +190,35 @@ private:
             t.result.objects, t.result.moving_points,
             t.result.background_ready ? "ready" : "building", t.result.background_voxels,
             t.processing_s * 1e3, t.stamp.latency_ms);
+        report_view_motion(t.result);
+    }
+
+    // The IMU samples that arrived since the last scan, for the pipeline's view-motion check.
+    void feed_imu() {
+        std::vector<ouster::ImuSample> samples;
+        {
+            std::lock_guard<std::mutex> lock(s_.input_mutex);
+            samples.swap(s_.imu_samples);
+        }
+        for (const auto& smp : samples) tracker_.add_imu(smp);
+    }
+
+    // The sensor was bumped or moves: an ERROR line to clients when it starts, a log line
+    // (rate-limited), and one when the view is still again and the background was rebuilt.
+    void report_view_motion(const perception::FrameResult& r) {
+        view_moves_ = r.view_moves;
+        if (r.view_moving == view_moving_) return;
+        view_moving_ = r.view_moving;
+        if (view_moving_) {
+            const std::string msg =
+                "sensor moved: its view no longer matches the background; no "
+                "tracks until it is still again";
+            log_limited(spdlog::level::warn, "view-moving", msg);
+            emit_error(msg);
+        } else {
+            log_limited(spdlog::level::info, "view-still",
+                        "sensor view is still again: background rebuilt, tracking resumes");
+        }
     }
 
     int64_t since_last_packet_ns(Steady::time_point now) const {
@@ -234,6 +264,8 @@ private:
         st.pipeline_ms_max = pipeline_ms_.max();
         st.tracks = last_tracks_;
         st.background_ready = last_background_;
+        st.view_moving = view_moving_;
+        st.view_moves = view_moves_;
         st.columns_per_packet = geometry_.columns_per_packet;
         st.timestamp_mode = geometry_.timestamp_mode;
         st.source = source_;
@@ -269,6 +301,8 @@ private:
     uint64_t generation_ = 0;
     ouster::SensorInfo geometry_;
     ScanTracker tracker_;
+    bool view_moving_ = false;
+    int view_moves_ = 0;
     Sinks sinks_;
     const uint64_t watchdog_us_ = watchdog_interval_us();
     Steady::time_point next_watchdog_ = Steady::now();

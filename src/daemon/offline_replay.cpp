@@ -10,6 +10,7 @@
 
 #include "persontrack/exit_codes.h"
 #include "persontrack/numeric.h"
+#include "persontrack/ouster/imu_packet.h"
 #include "persontrack/ouster/metadata.h"
 #include "scan_tracker.h"
 
@@ -133,6 +134,7 @@ public:
     }
 
     ReplayStats& stats() { return st_; }
+    void add_imu(const ouster::ImuSample& s) { tracker_.add_imu(s); }
 
 private:
     void process(PendingScan& p) {
@@ -198,6 +200,9 @@ ReplayStats run_offline_replay(const ReplayOptions& o, const ReplaySink& sink,
                                          d.payload.size() == lidar_size);
         if (!lidar) {
             ++st.other_packets;
+            if (d.dst_port == info.udp_port_imu)
+                if (const auto imu = ouster::parse_imu_packet(d.payload.data(), d.payload.size()))
+                    replayer.add_imu(*imu);
             continue;
         }
         ++st.lidar_packets;

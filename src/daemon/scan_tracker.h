@@ -51,6 +51,8 @@ public:
     void set_geometry(const ouster::SensorInfo& info, const perception::PipelineParams& params);
     void set_params(const perception::PipelineParams& params) { pipeline_.set_params(params); }
     void reset() { pipeline_.reset(); }
+    // IMU samples between scans tell the pipeline that the sensor itself moves.
+    void add_imu(const ouster::ImuSample& s) { pipeline_.add_imu(perception::imu_reading(s)); }
 
 private:
     perception::Pipeline pipeline_;
