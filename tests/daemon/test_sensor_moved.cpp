@@ -17,19 +17,21 @@ using nlohmann::json;
 
 TEST_CASE("persontrackd: a bumped sensor gives one ERROR, STATUS view_moving, then tracks again",
           "[e2e][view_motion]") {
-    // tests/scenarios/sensor-bumped.yaml to 17 s (the sensor turns 5 degrees at 12 s), replayed
-    // through the daemon at 5x with its IMU packets. The file sink gets every line.
+    // tests/scenarios/sensor-bumped.yaml with its 5-degree turn at 3 s, 8 s replayed through the
+    // daemon with its IMU packets. The file sink gets every line.
     const auto dir = pt_test::scratch_dir("sensor-moved");
     const std::string pcap = (dir / "bumped.pcap").string(), meta = (dir / "bumped.json").string();
     const std::string out = (dir / "all.jsonl").string(), log = (dir / "daemon.log").string();
     std::filesystem::remove(out);
-    persontrack::sim::Simulator sim(
-        persontrack::sim::load_scenario(
-            (pt_test::source_dir() / "tests" / "scenarios" / "sensor-bumped.yaml").string()),
-        1);
-    persontrack::sim::write_simulation(sim, pcap, "", meta, 170);
+    auto sc = persontrack::sim::load_scenario(
+        (pt_test::source_dir() / "tests" / "scenarios" / "sensor-bumped.yaml").string());
+    sc.sensor.motion.turns.at(0).at = 3.0;  // sooner, for a shorter test
+    persontrack::sim::Simulator sim(sc, 1);
+    persontrack::sim::write_simulation(sim, pcap, "", meta, 80);
+    // Real time, STATUS every 0.1 s: the STATUS saying "still" comes within about a scan of the
+    // view settling, long before the rebuilt background confirms a person (5 + 3 scans).
     auto args = pt_test::loopback_daemon_args(
-        meta, {"--replay", pcap, "--rate", "5", "--set", "output.status_interval_s=0.2", "--set",
+        meta, {"--replay", pcap, "--rate", "1", "--set", "output.status_interval_s=0.1", "--set",
                "output.file.path=" + out, "--set", "log.level=info"});
     pt_test::Child daemon(args, log, pt_test::sanitizer_child_env());
     REQUIRE(daemon.wait(60) == 0);  // exits after the replay
