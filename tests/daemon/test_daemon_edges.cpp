@@ -21,6 +21,7 @@
 #include "daemon/process.h"
 #include "daemon/sim_sender.h"
 #include "persontrack/sim/scenario.h"
+#include "support/udp_listener.h"
 
 namespace pd = persontrack::daemon;
 using nlohmann::json;
@@ -62,35 +63,6 @@ bool read_until_class(pt_test::LineClient& c, const std::string& cls, json& out,
     }
     return false;
 }
-
-// A UDP socket on loopback that collects what the daemon sends it.
-struct UdpListener {
-    int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-    uint16_t port = 0;
-    UdpListener() {
-        sockaddr_in a{};
-        a.sin_family = AF_INET;
-        a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-        ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-        socklen_t len = sizeof a;
-        ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-        port = ntohs(a.sin_port);
-        timeval tv{0, 200000};
-        ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-    }
-    ~UdpListener() { ::close(fd); }
-    // Every datagram that arrives within seconds.
-    std::vector<std::string> collect(double seconds) {
-        std::vector<std::string> out;
-        const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-        char buf[65536];
-        while (std::chrono::steady_clock::now() < end) {
-            const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
-            if (n > 0) out.emplace_back(buf, static_cast<size_t>(n));
-        }
-        return out;
-    }
-};
 
 std::string class_of(const std::string& line) { return json::parse(line)["class"]; }
 
@@ -240,7 +212,7 @@ TEST_CASE("persontrackd: UDP destinations get VERSION at start and every version
     // Proves UDP listeners learn proto_major without a TCP greeting: the first datagram is
     // VERSION, and it comes again about every output.udp.version_interval_s; 0 sends it once.
     const auto& p = pt_test::sim_packets(2);
-    UdpListener rx;
+    pt_test::UdpListener rx(0.2);
     const std::string dest = "[\"127.0.0.1:" + std::to_string(rx.port) + "\"]";
     std::string interval;
     size_t at_least = 0, at_most = 0;

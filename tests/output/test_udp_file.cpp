@@ -15,6 +15,7 @@
 #include "persontrack/output/file_sink.h"
 #include "persontrack/output/udp_publisher.h"
 #include "support/paths.h"
+#include "support/udp_listener.h"
 
 using namespace persontrack;
 
@@ -40,29 +41,7 @@ perception::FrameResult frame_with_tracks(int n) {
     return r;
 }
 
-struct UdpSink {
-    int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-    uint16_t port = 0;
-    UdpSink() {
-        sockaddr_in a{};
-        a.sin_family = AF_INET;
-        a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-        ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-        socklen_t len = sizeof a;
-        ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-        port = ntohs(a.sin_port);
-        timeval tv{1, 0};
-        ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-    }
-    ~UdpSink() { ::close(fd); }
-    bool recv(std::string& out) {
-        char buf[65536];
-        const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
-        if (n < 0) return false;
-        out.assign(buf, static_cast<size_t>(n));
-        return true;
-    }
-};
+using UdpSink = pt_test::UdpListener;
 
 }  // namespace
 
