@@ -169,8 +169,10 @@ TEST_CASE("persontrackd: a silent sensor is told to every client, in STATUS, and
     }
     REQUIRE(tracks["frame_id"] == 29);
     REQUIRE(tracks["tracks"].size() == 1);  // someone is claimed there before the silence
+    // Age counts processed scans; under load the worker may skip some (newest wins).
     const int age_before = tracks["tracks"][0]["age"];
-    CHECK(age_before >= 20);
+    const int id_before = tracks["tracks"][0]["id"];
+    CHECK(age_before >= 10);
 
     // Silence: one ERROR, then STATUS without tracks.
     json error;
@@ -197,7 +199,8 @@ TEST_CASE("persontrackd: a silent sensor is told to every client, in STATUS, and
         for (const auto& t : tracks["tracks"]) CHECK(t["age"].get<int>() <= since);
     } while (tracks["frame_id"] < 59 && read_until_class(early, "TRACKS", tracks, seen));
     REQUIRE(tracks["frame_id"] == 59);
-    CHECK(tracks["tracks"].size() == 1);  // and the walker is tracked again, as a new track
+    REQUIRE(tracks["tracks"].size() == 1);  // and the walker is tracked again, as a new track
+    CHECK(tracks["tracks"][0]["id"].get<int>() != id_before);
     REQUIRE(read_until_class(early, "STATUS", status, seen));
     CHECK(status["last_packet_age_s"].get<double>() < 0.5);
     pt_test::LineClient later(d.tcp_port());
