@@ -111,7 +111,8 @@ std::vector<Tool> tools() {
             {"replay", "replay {P}{M} -q --out " + d + "/r.jsonl"},
             {"render", "render {P}{M} --out " + d + "/r.png"},
             {"render", "render --labels {P}{M} --out " + d + "/l.png"},
-            {"bench", "bench {P}{M} --frames 4"}};
+            {"bench", "bench {P}{M} --frames 4"},
+            {"scan-stats", "scan-stats {P}{M}"}};
 }
 
 std::string command_for(std::string args, const std::string& pcap, const std::string& meta) {
