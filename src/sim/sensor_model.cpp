@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "persontrack/ouster/metadata.h"
+#include "persontrack/sim/builtin_sensors.h"
 
 namespace persontrack::sim {
 
@@ -46,10 +47,14 @@ namespace {
 ouster::SensorInfo make_sensor_info(const SensorSpec& spec, const std::string& base_dir) {
     ouster::SensorInfo info;
     try {
-        if (spec.metadata == "builtin:OS-1-32" || spec.metadata.empty()) {
+        if (spec.metadata.empty()) {
             info = ouster::parse_metadata(builtin_os1_32_metadata());
         } else if (spec.metadata.rfind("builtin:", 0) == 0) {
-            fail(spec, "metadata", "unknown built-in '" + spec.metadata + "' (builtin:OS-1-32)");
+            const char* json = builtin_sensor_metadata(spec.metadata.substr(8));
+            if (!json)
+                fail(spec, "metadata",
+                     "unknown built-in '" + spec.metadata + "' (" + builtin_sensor_names() + ")");
+            info = ouster::parse_metadata(json);
         } else {
             std::filesystem::path p(spec.metadata);
             if (p.is_relative()) p = std::filesystem::path(base_dir) / p;

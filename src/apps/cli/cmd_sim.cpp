@@ -1,12 +1,15 @@
 // `persontrack sim`: a scenario file ray-cast into a pcap, truth JSONL and metadata JSON.
 #include <chrono>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "commands.h"
 #include "input_error.h"
 #include "persontrack/exit_codes.h"
 #include "persontrack/io/pcap_reader.h"
+#include "persontrack/sim/random_scenario.h"
 #include "persontrack/sim/simulator.h"
 
 namespace persontrack::cli {
@@ -14,18 +17,55 @@ namespace {
 
 struct SimOptions {
     std::string scenario, out, truth, meta;
+    std::optional<uint64_t> random;  // --random SEED: a generated scenario instead of a file
+    std::string write_scenario;      // where the generated scenario's YAML goes
     int frames = -1;
     uint64_t seed = 1;
     bool quiet = false;
 };
 
+// --random SEED: the generated scenario, written to --write-scenario and read back from that
+// text, so what is simulated is exactly what the file says.
+int random_scenario(const SimOptions& o, sim::Scenario& sc) {
+    sim::RandomFacts facts;
+    const sim::Scenario drawn = sim::random_scenario(*o.random, &facts);
+    const std::string yaml = sim::scenario_yaml(drawn, sim::random_header(facts, drawn));
+    if (!o.write_scenario.empty()) {
+        std::ofstream f(o.write_scenario, std::ios::binary | std::ios::trunc);
+        if (!f) return report("sim", CliError(Problem::CannotCreate, o.write_scenario));
+        f << yaml;
+        if (!f.flush()) return report("sim", CliError(Problem::WriteFailed, o.write_scenario));
+    }
+    const std::string name = o.write_scenario.empty() ? drawn.name : o.write_scenario;
+    try {
+        sc = sim::parse_scenario(yaml, name, ".");
+        sc.name = drawn.name;
+    } catch (const sim::ScenarioError& e) {  // a generator bug: say so rather than simulate
+        std::cerr << "persontrack sim: internal error: --random " << *o.random
+                  << " made a scenario that does not parse: " << e.what() << "\n";
+        return kExitSoftware;
+    }
+    return kExitOk;
+}
+
 int run_sim(const SimOptions& o) {
     sim::Scenario sc;
-    try {
-        require_file(o.scenario);
-        sc = sim::load_scenario(o.scenario);
-    } catch (const std::exception&) {
-        return report_current("sim", std::current_exception(), o.scenario);
+    if (o.random.has_value() == !o.scenario.empty())
+        return report("sim",
+                      CliError(Problem::BadArgument, "", "give a scenario file or --random SEED"));
+    if (o.out.empty() && (!o.random || o.write_scenario.empty()))
+        return report("sim", CliError(Problem::BadArgument, "",
+                                      "--out is required (with --random, --write-scenario alone "
+                                      "only writes the scenario)"));
+    if (o.random) {
+        if (const int rc = random_scenario(o, sc); rc != kExitOk || o.out.empty()) return rc;
+    } else {
+        try {
+            require_file(o.scenario);
+            sc = sim::load_scenario(o.scenario);
+        } catch (const std::exception&) {
+            return report_current("sim", std::current_exception(), o.scenario);
+        }
     }
     try {
         sim::Simulator simulator(std::move(sc), o.seed);
@@ -53,8 +93,14 @@ void add_sim(CLI::App& app, int& exit_code) {
     auto o = std::make_shared<SimOptions>();
     auto* cmd = app.add_subcommand(
         "sim", "Simulate a scenario (tools/scenarios/*.yaml) into Ouster packets and truth");
-    cmd->add_option("scenario", o->scenario, "Scenario YAML file")->required();
-    cmd->add_option("--out", o->out, "Output capture (pcap)")->required();
+    cmd->add_option("scenario", o->scenario, "Scenario YAML file (or --random SEED)");
+    cmd->add_option("--random", o->random,
+                    "Generate a random scenario from this seed instead (place, sensor, mount, "
+                    "persons, movers; same seed = same scenario)");
+    cmd->add_option("--write-scenario", o->write_scenario,
+                    "With --random: write the generated scenario here as YAML (editable, "
+                    "simulates like any scenario file)");
+    cmd->add_option("--out", o->out, "Output capture (pcap)");
     cmd->add_option("--truth", o->truth, "Per-frame truth, JSON lines");
     cmd->add_option("--meta-out", o->meta, "Sensor metadata JSON of the simulated sensor");
     cmd->add_option("--frames", o->frames, "Simulate only the first N frames")

@@ -1,0 +1,211 @@
+// `persontrack sim --random SEED` (issue 14): the generator is reproducible, draws within its
+// documented ranges (random_limits) over many seeds, covers every place, sensor, mode, profile
+// and behaviour, and every scene it makes parses back to itself and simulates.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "persontrack/ouster/metadata.h"
+#include "persontrack/sim/builtin_sensors.h"
+#include "persontrack/sim/motion.h"
+#include "persontrack/sim/random_scenario.h"
+#include "persontrack/sim/simulator.h"
+#include "support/paths.h"
+
+using namespace persontrack;
+namespace lim = sim::random_limits;
+
+namespace {
+
+constexpr int kSeeds = 300;
+
+std::string yaml_of(uint64_t seed) {
+    sim::RandomFacts f;
+    const auto sc = sim::random_scenario(seed, &f);
+    return sim::scenario_yaml(sc, sim::random_header(f, sc));
+}
+
+// Every stand and sit of a script, and the longest standing still from the script's start.
+void check_person(const sim::PersonSpec& p, double duration) {
+    INFO("person " << p.id);
+    CHECK(p.height >= lim::kMinPersonHeight);
+    CHECK(p.height <= lim::kMaxPersonHeight);
+    CHECK(p.build >= lim::kMinBuild);
+    CHECK(p.build <= lim::kMaxBuild);
+    CHECK(p.appear < duration);
+    for (const auto& a : p.script) {
+        if (a.kind == sim::ActionKind::Walk) {
+            CHECK(a.speed > 0);
+            CHECK(a.speed <= lim::kMaxSpeed);
+        }
+        if (a.kind == sim::ActionKind::Stand) CHECK(a.duration <= lim::kMaxStand);
+    }
+}
+
+}  // namespace
+
+TEST_CASE("the same seed gives the same scenario bytes, other seeds other scenes",
+          "[sim][random]") {
+    std::set<std::string> distinct;
+    for (uint64_t seed = 1; seed <= 20; ++seed) {
+        const std::string a = yaml_of(seed), b = yaml_of(seed);
+        CHECK(a == b);
+        distinct.insert(a);
+    }
+    CHECK(distinct.size() == 20);
+}
+
+TEST_CASE("generated scenes stay within the documented ranges over many seeds", "[sim][random]") {
+    std::set<std::string> places, models, modes, profiles;
+    int children = 0, runners = 0, groups = 0, crossings = 0, walk_ins = 0, sits = 0, standers = 0,
+        empty = 0, wall = 0, tilted = 0, doors = 0, carts = 0, chairs = 0, glass = 0,
+        long_scenes = 0, persons_max = 0;
+    for (uint64_t seed = 1; seed <= kSeeds; ++seed) {
+        INFO("seed " << seed);
+        sim::RandomFacts f;
+        const sim::Scenario sc = sim::random_scenario(seed, &f);
+        CHECK(((sc.duration >= lim::kMinDuration && sc.duration <= lim::kMaxDuration) ||
+               sc.duration == lim::kLongDuration));
+        long_scenes += sc.duration == lim::kLongDuration;
+        CHECK(sc.room.size[0] <= lim::kMaxRoomLength);
+        CHECK(sc.room.size[1] <= lim::kMaxRoomWidth);
+        const auto& s = sc.sensor;
+        CHECK(s.height >= lim::kMinMountHeight);
+        CHECK(s.height <= lim::kMaxMountHeight);
+        CHECK(s.height < sc.room.height);
+        CHECK(std::abs(s.pitch_deg) <= lim::kMaxTiltDeg);
+        CHECK(std::abs(s.roll_deg) <= lim::kMaxTiltDeg);
+        CHECK(s.position[0] > 0);
+        CHECK(s.position[1] > 0);
+        CHECK(s.position[0] < sc.room.size[0]);
+        CHECK(s.position[1] < sc.room.size[1]);
+        CHECK(sim::builtin_sensor_metadata(f.model) != nullptr);
+        CHECK(s.metadata == "builtin:" + f.model);
+        const int n = int(sc.persons.size());
+        CHECK(n <= lim::kMaxPersons);
+        persons_max = std::max(persons_max, n);
+        empty += n == 0;
+        for (const auto& p : sc.persons) check_person(p, sc.duration);
+        places.insert(sim::to_string(f.place));
+        models.insert(f.model);
+        modes.insert(s.lidar_mode);
+        profiles.insert(s.profile);
+        children += f.children;
+        runners += f.runners;
+        groups += f.groups;
+        crossings += f.crossings;
+        walk_ins += f.walk_ins;
+        sits += f.sits;
+        standers += f.standers;
+        wall += f.wall_mount;
+        tilted += std::max(std::abs(s.pitch_deg), std::abs(s.roll_deg)) > 10;
+        for (const auto& m : sc.movers) {
+            doors += m.kind == "door";
+            carts += m.kind == "cart";
+            chairs += m.kind == "chair";
+        }
+        for (const auto& o : sc.objects) glass += o.material == "glass_pane";
+    }
+    // Every kind of place, sensor, mode and profile, and every behaviour, occurs.
+    CHECK(places.size() == 6);
+    CHECK(models.size() == sim::builtin_sensors().size());
+    CHECK(modes == std::set<std::string>{"512x10", "512x20", "1024x10", "1024x20", "2048x10"});
+    CHECK(profiles.size() == 2);
+    for (int count : {children, runners, groups, crossings, walk_ins, sits, standers, empty, doors,
+                      carts, chairs, glass, tilted, long_scenes})
+        CHECK(count > 0);
+    CHECK(wall > kSeeds / 4);
+    CHECK(wall < 3 * kSeeds / 4);
+    CHECK(persons_max >= 15);
+}
+
+TEST_CASE("groups walk side by side 0.5-0.8 m apart", "[sim][random]") {
+    int pairs = 0;
+    for (uint64_t seed = 1; seed <= 100; ++seed) {
+        const sim::Scenario sc = sim::random_scenario(seed);
+        const sim::Timeline tl = sim::build_timeline(sc);
+        // Persons present from the start within 0.85 m of each other, with the same heading and
+        // script shape (walk-ins from one doorway share a start but appear later).
+        for (size_t i = 0; i + 1 < sc.persons.size(); ++i) {
+            const auto &a = sc.persons[i], &b = sc.persons[i + 1];
+            const double gap = std::hypot(a.start[0] - b.start[0], a.start[1] - b.start[1]);
+            if (a.heading_deg != b.heading_deg || gap > 0.85 || a.appear > 0 || b.appear > 0 ||
+                a.script.size() != b.script.size())
+                continue;
+            INFO("seed " << seed << " persons " << a.id << ", " << b.id);
+            CHECK(gap >= lim::kMinGroupGap - 0.01);
+            for (double t : {1.0, 3.0, 7.0}) {  // still side by side while they walk
+                const auto sa = sim::person_state(tl.persons[i], t);
+                const auto sb = sim::person_state(tl.persons[i + 1], t);
+                CHECK(std::hypot(sa.x - sb.x, sa.y - sb.y) == Approx(gap).margin(0.02));
+            }
+            ++pairs;
+        }
+    }
+    CHECK(pairs > 0);
+}
+
+TEST_CASE("every generated scenario parses back to the same scene", "[sim][random]") {
+    for (uint64_t seed = 1; seed <= kSeeds; ++seed) {
+        INFO("seed " << seed);
+        const sim::Scenario drawn = sim::random_scenario(seed);
+        const std::string yaml = sim::scenario_yaml(drawn);
+        sim::Scenario back;
+        REQUIRE_NOTHROW(back = sim::parse_scenario(yaml, "random.yaml"));
+        CHECK(sim::scenario_yaml(back) == yaml);  // numbers were drawn at the file's precision
+        CHECK_NOTHROW(sim::build_timeline(back));
+    }
+}
+
+TEST_CASE("generated scenes of every sensor simulate, with persons returning points",
+          "[sim][random]") {
+    // One seed per built-in model, each simulated for two frames a few seconds in.
+    std::set<std::string> done;
+    int with_points = 0;
+    for (uint64_t seed = 1; seed <= 200 && done.size() < sim::builtin_sensors().size(); ++seed) {
+        sim::RandomFacts f;
+        sim::Scenario sc = sim::random_scenario(seed, &f);
+        if (done.count(f.model) || sc.persons.empty() || sc.sensor.lidar_mode == "2048x10")
+            continue;
+        done.insert(f.model);
+        INFO("seed " << seed << " " << f.model);
+        sc = sim::parse_scenario(sim::scenario_yaml(sc), "random.yaml");
+        sim::Simulator s(sc, 1);
+        CHECK(s.info().prod_line.rfind(f.model.substr(0, 4), 0) == 0);
+        sim::SimFrame fr;
+        for (int i : {s.frame_count() / 4, s.frame_count() / 4 + 1}) {
+            s.frame(i, fr);
+            CHECK(int(fr.scan.w) == s.info().columns_per_frame);
+            CHECK(!s.datagrams(fr).empty());
+            for (const auto& p : fr.truth.persons) with_points += p.points > 0;
+        }
+    }
+    CHECK(done.size() == sim::builtin_sensors().size());
+    CHECK(with_points > 0);
+}
+
+TEST_CASE("built-in sensors carry the beam tables of the real units", "[sim][random]") {
+    PT_REQUIRE_SAMPLES();
+    const std::map<std::string, std::string> files = {
+        {"OS-0-32", "OS-0-32-U1_v2.2.0_1024x10.json"},
+        {"OS-0-128", "OS-0-128-U1_v2.3.0_1024x10.json"},
+        {"OS-1-32", "OS-1-32-G_v2.1.1_1024x10.json"},
+        {"OS-2-32", "OS-2-32-U0_v2.0.0_1024x10.json"},
+        {"OS-2-128", "OS-2-128-U1_v2.3.0_1024x10.json"}};
+    for (const auto& b : sim::builtin_sensors()) {
+        INFO(b.model);
+        const auto real =
+            ouster::load_metadata((pt_test::samples_dir() / files.at(b.model)).string());
+        const auto mine = ouster::parse_metadata(b.metadata_json);
+        CHECK(mine.pixels_per_column == b.channels);
+        CHECK(mine.beam_altitude_angles == real.beam_altitude_angles);
+        CHECK(mine.beam_azimuth_angles == real.beam_azimuth_angles);
+        CHECK(mine.pixel_shift_by_row == real.pixel_shift_by_row);
+        CHECK(mine.lidar_to_sensor_transform == real.lidar_to_sensor_transform);
+        CHECK(mine.lidar_origin_to_beam_origin_mm == real.lidar_origin_to_beam_origin_mm);
+        CHECK(mine.prod_line == real.prod_line);
+    }
+}
