@@ -83,6 +83,7 @@ std::vector<TruthObject> truth_objects(const json& o, const char* key, const Whe
         t.x = number(e, "x", w, prefix);
         t.y = number(e, "y", w, prefix);
         t.z = e.contains("z") ? number(e, "z", w, prefix) : 0.0;
+        t.height = e.contains("height") ? number(e, "height", w, prefix) : 0.0;
         const json& pts = need(e, "points", w, prefix);
         if (!pts.is_number_integer()) fail(w, prefix + "points", "not an integer");
         t.points = pts.get<int>();

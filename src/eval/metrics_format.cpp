@@ -10,6 +10,55 @@ namespace {
 
 double r4(double v) { return std::isfinite(v) ? std::round(v * 1e4) / 1e4 : 0.0; }
 
+// {"range_m": [{"bin": "0-3", "tp": .., "fn": .., "fp": .., "recall": .., "precision": ..}]}
+// recall is null for a bin without visible persons, precision only on the range axis.
+nlohmann::ordered_json breakdown_json(const Breakdown& b) {
+    nlohmann::ordered_json j;
+    for (const Axis* a : b.axes()) {
+        auto rows = nlohmann::ordered_json::array();
+        for (size_t i = 0; i < a->bins.size(); ++i) {
+            const BinCount& c = a->bins[i];
+            nlohmann::ordered_json r;
+            r["bin"] = a->label(i);
+            r["tp"] = c.tp;
+            r["fn"] = c.fn;
+            if (a->counts_fp) r["fp"] = c.fp;
+            r["recall"] = c.tp + c.fn
+                              ? nlohmann::ordered_json(r4(double(c.tp) / double(c.tp + c.fn)))
+                              : nlohmann::ordered_json();
+            if (a->counts_fp)
+                r["precision"] =
+                    c.tp + c.fp ? nlohmann::ordered_json(r4(double(c.tp) / double(c.tp + c.fp)))
+                                : nlohmann::ordered_json();
+            rows.push_back(std::move(r));
+        }
+        j[a->name] = std::move(rows);
+    }
+    return j;
+}
+
+std::string breakdown_text(const Breakdown& b) {
+    std::string out;
+    char buf[160];
+    for (const Axis* a : b.axes()) {
+        out += "by " + a->name + ":";
+        for (size_t i = 0; i < a->bins.size(); ++i) {
+            const BinCount& c = a->bins[i];
+            if (c.tp + c.fn + c.fp == 0) continue;
+            std::snprintf(buf, sizeof buf, "  %s recall %.1f%% of %lld", a->label(i).c_str(),
+                          c.tp + c.fn ? 100.0 * double(c.tp) / double(c.tp + c.fn) : 100.0,
+                          (long long)(c.tp + c.fn));
+            out += buf;
+            if (a->counts_fp) {
+                std::snprintf(buf, sizeof buf, " (FP %lld)", (long long)c.fp);
+                out += buf;
+            }
+        }
+        out += "\n";
+    }
+    return out;
+}
+
 }  // namespace
 
 std::string metrics_json(const Metrics& m, int indent) {
@@ -58,6 +107,7 @@ std::string metrics_json(const Metrics& m, int indent) {
         persons.push_back(std::move(o));
     }
     j["persons"] = std::move(persons);
+    if (m.has_breakdown) j["breakdown"] = breakdown_json(m.breakdown);
     return j.dump(indent);
 }
 
@@ -108,6 +158,7 @@ std::string metrics_text(const Metrics& m) {
                                       : p.first_match_frame - p.first_visible_frame));
         out += buf;
     }
+    if (m.has_breakdown) out += breakdown_text(m.breakdown);
     if (m.extra_frames || m.duplicate_frames) {
         std::snprintf(buf, sizeof buf,
                       "ignored     %lld frames not in the truth, %lld duplicates\n",

@@ -82,6 +82,7 @@ struct Carry {
     std::set<int64_t> all_tracks, person_tracks, mover_tracks;
     std::vector<double> latencies;
     int64_t scored_index = 0;
+    const PersonFacts* facts = nullptr;  // with ScoreParams::breakdown
 };
 
 // One scored frame: its scored tracks (rows) and truth persons (columns).
@@ -224,6 +225,18 @@ void score_misses(const Frame& f, const ScoreParams& p, Metrics& m, Carry& k, co
     }
 }
 
+// Each visible person-frame as TP or FN, each unmatched track as FP, into the breakdown's bins.
+void count_breakdown(const Frame& f, const PersonFacts& facts, Breakdown& b) {
+    const auto& ppl = f.gt.persons;
+    const std::vector<double>& speed = facts.speed.at(&f.gt);
+    for (size_t c = 0; c < ppl.size(); ++c)
+        if (f.vis[c])
+            count_person(b, ppl[c], speed[c], facts.stature.at(ppl[c].id),
+                         f.track_of_person[c] >= 0);
+    for (const TrackObject* t : f.trk)
+        if (!f.pairs.count(t->id)) count_false_track(b, t->x, t->y);
+}
+
 void score_frame(const TrackFrame& tf, const TruthFrame& gt, const ScoreParams& p, Metrics& m,
                  Carry& k) {
     ++m.processed_frames;
@@ -234,6 +247,7 @@ void score_frame(const TrackFrame& tf, const TruthFrame& gt, const ScoreParams& 
     Frame f{gt, scored_tracks(tf, p, m, k), count_persons(gt, p, m, k), {}, {}, {}};
     score_matches(f, assign(f, p, k), p, m, k, note);
     score_misses(f, p, m, k, note);
+    if (k.facts) count_breakdown(f, *k.facts, m.breakdown);
     k.prev_pair = std::move(f.pairs);
     k.prev_visible_matched = std::move(f.visible_matched);
     ++k.scored_index;
@@ -264,6 +278,13 @@ Metrics score(const std::vector<TruthFrame>& truth, const std::vector<TrackFrame
     m.fps = truth_fps(truth);
     std::set<int64_t> seen_frames;
     Carry carry;
+    PersonFacts facts;
+    if (params.breakdown) {
+        facts = person_facts(truth);
+        carry.facts = &facts;
+        m.has_breakdown = true;
+        m.breakdown = make_breakdown();
+    }
     for (const auto& tf : tracks) {
         const int64_t ext = ku(tf.frame_id);
         auto it = truth_by_id.find(ext);

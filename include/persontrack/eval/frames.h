@@ -21,6 +21,7 @@ struct TruthObject {
     int id = 0;
     std::string kind;  // "person", or the mover's kind ("cart", ...)
     double x = 0, y = 0, z = 0;
+    double height = 0;     // of the box around the body (0 when the truth has none)
     int points = 0;        // lidar returns on the object in this frame
     bool visible = false;  // the simulator's own visibility flag
 };

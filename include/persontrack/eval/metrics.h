@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "persontrack/eval/breakdown.h"
 #include "persontrack/eval/frames.h"
 
 namespace persontrack::eval {
@@ -37,6 +38,7 @@ struct ScoreParams {
     int min_points = 20;
     bool count_coasting = false;
     bool record_events = false;  // fill Metrics::events (for `eval --events`)
+    bool breakdown = false;      // fill Metrics::breakdown (for `eval --breakdown`)
 };
 
 struct PersonScore {
@@ -81,6 +83,8 @@ struct Metrics {
     double fps = 0;  // from truth sensor times (0 when unknown)
     std::vector<PersonScore> persons;
     std::vector<ScoreEvent> events;  // only with ScoreParams::record_events
+    bool has_breakdown = false;      // ScoreParams::breakdown
+    Breakdown breakdown;
 
     double accuracy() const;
     double table_accuracy() const;

@@ -16,6 +16,7 @@ struct EvalOptions {
     bool json = false;
     eval::ScoreParams params;
     bool with_coasting = false;
+    bool breakdown = false;
     std::string events;
 };
 
@@ -47,6 +48,7 @@ int run_eval(const EvalOptions& o) {
         eval::ScoreParams p = o.params;
         p.count_coasting = o.with_coasting;
         p.record_events = !o.events.empty();
+        p.breakdown = o.breakdown;
         const auto truth = eval::read_truth(o.truth);
         const auto tracks = eval::read_tracks(o.tracks);
         const eval::Metrics m = eval::score(truth, tracks, p);
@@ -79,6 +81,9 @@ void add_eval(CLI::App& app, int& exit_code) {
         ->check(CLI::NonNegativeNumber);
     cmd->add_flag("--with-coasting", o->with_coasting,
                   "Also score coasting tracks (kept but not seen this scan) as detections");
+    cmd->add_flag("--breakdown", o->breakdown,
+                  "Also break recall down by range, points, stature and speed of the person, "
+                  "and precision by range (JSON key \"breakdown\"; see eval/breakdown.h)");
     cmd->add_option("--events", o->events,
                     "Write every FP, FN, ID switch and loss as JSON lines to this file");
     cmd->callback([o, &exit_code] { exit_code = run_eval(*o); });
