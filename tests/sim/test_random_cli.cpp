@@ -60,3 +60,21 @@ TEST_CASE("sim needs a scenario or --random, and an output", "[sim][random][cli]
     CHECK(run("sim --random 3 --write-scenario " + (dir / "no/such/dir/x.yaml").string(), dir) ==
           kExitCantCreat);
 }
+
+TEST_CASE("sim --random --metadata simulates the user's sensor in the drawn scene",
+          "[sim][random][cli]") {
+    PT_REQUIRE_SAMPLES();
+    const auto dir = pt_test::scratch_dir("sim-random-meta");
+    const auto p = [&](const char* f) { return (dir / f).string(); };
+    const std::string meta = (pt_test::samples_dir() / "OS-2-128-U1_v2.3.0_1024x10.json").string();
+    REQUIRE(run("sim --random 5 --metadata " + meta + " --write-scenario " + p("m.yaml") +
+                    " --out " + p("m.pcap") + " --meta-out " + p("m.json") + " --frames 1",
+                dir) == kExitOk);
+    CHECK(slurp(dir / "m.yaml").find("metadata: " + meta) != std::string::npos);
+    CHECK(slurp(dir / "m.json").find("\"prod_line\": \"OS-2-128\"") != std::string::npos);
+    CHECK(run("sim --random 5 --metadata " + p("none.json") + " --write-scenario " + p("n.yaml"),
+              dir) == kExitNoInput);
+    CHECK(run("sim " + pt_test::scenario_path("baseline") + " --metadata " + meta + " --out " +
+                  p("x.pcap"),
+              dir) == kExitUsage);
+}

@@ -1,5 +1,6 @@
 // `persontrack sim`: a scenario file ray-cast into a pcap, truth JSONL and metadata JSON.
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -19,6 +20,7 @@ struct SimOptions {
     std::string scenario, out, truth, meta;
     std::optional<uint64_t> random;  // --random SEED: a generated scenario instead of a file
     std::string write_scenario;      // where the generated scenario's YAML goes
+    std::string metadata;            // with --random: this sensor instead of a drawn built-in
     int frames = -1;
     uint64_t seed = 1;
     bool quiet = false;
@@ -28,7 +30,16 @@ struct SimOptions {
 // text, so what is simulated is exactly what the file says.
 int random_scenario(const SimOptions& o, sim::Scenario& sc) {
     sim::RandomFacts facts;
-    const sim::Scenario drawn = sim::random_scenario(*o.random, &facts);
+    sim::Scenario drawn = sim::random_scenario(*o.random, &facts);
+    if (!o.metadata.empty()) {  // the user's own sensor; everything else as the seed draws it
+        try {
+            require_file(o.metadata);
+        } catch (const std::exception&) {
+            return report_current("sim", std::current_exception(), o.metadata);
+        }
+        drawn.sensor.metadata = std::filesystem::absolute(o.metadata).lexically_normal().string();
+        facts.model = std::filesystem::path(o.metadata).filename().string();
+    }
     const std::string yaml = sim::scenario_yaml(drawn, sim::random_header(facts, drawn));
     if (!o.write_scenario.empty()) {
         std::ofstream f(o.write_scenario, std::ios::binary | std::ios::trunc);
@@ -53,6 +64,10 @@ int run_sim(const SimOptions& o) {
     if (o.random.has_value() == !o.scenario.empty())
         return report("sim",
                       CliError(Problem::BadArgument, "", "give a scenario file or --random SEED"));
+    if (!o.metadata.empty() && !o.random)
+        return report("sim", CliError(Problem::BadArgument, "",
+                                      "--metadata goes with --random (a scenario file names its "
+                                      "sensor in sensor.metadata)"));
     if (o.out.empty() && (!o.random || o.write_scenario.empty()))
         return report("sim", CliError(Problem::BadArgument, "",
                                       "--out is required (with --random, --write-scenario alone "
@@ -100,6 +115,9 @@ void add_sim(CLI::App& app, int& exit_code) {
     cmd->add_option("--write-scenario", o->write_scenario,
                     "With --random: write the generated scenario here as YAML (editable, "
                     "simulates like any scenario file)");
+    cmd->add_option("--metadata", o->metadata,
+                    "With --random: simulate the sensor of this metadata JSON instead of a drawn "
+                    "built-in model (lidar mode and profile are still drawn)");
     cmd->add_option("--out", o->out, "Output capture (pcap)");
     cmd->add_option("--truth", o->truth, "Per-frame truth, JSON lines");
     cmd->add_option("--meta-out", o->meta, "Sensor metadata JSON of the simulated sensor");
