@@ -41,6 +41,7 @@ find_package(benchmark REQUIRED)
 find_package(OpenSSL REQUIRED)  # libcrypto's EVP md5 for the decode digest
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search filters segmentation)
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
+pkg_check_modules(MOSQUITTO REQUIRED IMPORTED_TARGET libmosquitto)  # output.mqtt (docs/mqtt.md)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 # ccache (tools/install-deps brings it) makes the builds of a fresh clone, as in CI, cheap.
@@ -70,7 +71,8 @@ persontrack_layer(pt_io io pt_ouster PkgConfig::PCAP Boost::boost Threads::Threa
 persontrack_layer(pt_perception perception pt_ouster Eigen3::Eigen)
 persontrack_layer(pt_sim sim pt_io pt_ouster yaml-cpp Eigen3::Eigen PNG::PNG nlohmann_json::nlohmann_json)
 persontrack_layer(pt_eval eval pt_perception nlohmann_json::nlohmann_json)  # score.cpp assigns with perception/assignment.h
-persontrack_layer(pt_output output pt_perception Boost::boost nlohmann_json::nlohmann_json Threads::Threads)
+persontrack_layer(pt_output output pt_perception Boost::boost nlohmann_json::nlohmann_json Threads::Threads
+                  PkgConfig::MOSQUITTO)
 persontrack_layer(pt_daemon daemon pt_output pt_perception pt_io pt_ouster spdlog::spdlog yaml-cpp
                   PkgConfig::SYSTEMD Boost::boost Threads::Threads)
 

@@ -302,6 +302,35 @@ output:
     keep: 3
   # Seconds between STATUS lines.
   status_interval_s: 1.0
+  mqtt:
+    # Broker to publish every line to (docs/mqtt.md): "mqtt://HOST[:PORT]" (1883) or
+    # "mqtts://HOST[:PORT]" (8883, TLS); empty disables. Topics PREFIX/tracks (QoS 0),
+    # PREFIX/zones, PREFIX/counts, PREFIX/errors (QoS 1, queued while the broker is away),
+    # PREFIX/status and PREFIX/version (retained); the will on PREFIX/status is
+    # {"class":"STATUS","state":"offline"}.
+    url: ""
+    # mqtts: the CA certificate that signed the broker's (empty: the system's CAs).
+    ca_file: ""
+    # mqtts: a client certificate and its key, for brokers that require one.
+    cert_file: ""
+    key_file: ""
+    # Empty: persontrack-SERIAL (the sensor's serial number). Unique per broker.
+    client_id: ""
+    # Login; empty: none. The password is the first line of password_file (mode 0600),
+    # never given on the command line.
+    username: ""
+    password_file: ""
+    # Empty: persontrack/SERIAL.
+    topic_prefix: ""
+    # QoS 1 lines (zone events, counts, errors) held while the broker is away; past this the
+    # newest are dropped and counted (STATUS mqtt.dropped).
+    queue_messages: 1000
+    # Seconds between keep-alive pings; the broker publishes the will after 1.5 times this
+    # without a word (at once when the connection closes).
+    keepalive_s: 30
+    # Reconnect backoff: the first retry after reconnect_min_s, doubling up to reconnect_max_s.
+    reconnect_min_s: 0.5
+    reconnect_max_s: 30.0
 
 log:
   # trace, debug, info, warn, error, critical or off. debug adds a line per processed scan

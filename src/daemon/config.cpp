@@ -95,7 +95,8 @@ struct Schema {
 
     Schema() {
         for (auto keys :
-             {detail::daemon_keys(), detail::sensor_configure_keys(), detail::pipeline_keys()})
+             {detail::daemon_keys(), detail::sensor_configure_keys(), detail::pipeline_keys(),
+              detail::mqtt_keys()})
             for (auto& k : keys) {
                 for (size_t dot = k.path.find('.'); dot != std::string::npos;
                      dot = k.path.find('.', dot + 1))

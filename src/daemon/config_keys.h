@@ -78,5 +78,6 @@ Setter enum_key(Get get, const perception::NameTable<E>& names) {
 std::vector<Key> pipeline_keys();
 std::vector<Key> daemon_keys();
 std::vector<Key> sensor_configure_keys();  // config_sensor_configure_keys.cpp
+std::vector<Key> mqtt_keys();              // config_mqtt_keys.cpp
 
 }  // namespace persontrack::daemon::detail

@@ -9,6 +9,7 @@
 #include <csignal>
 #include <filesystem>
 
+#include "daemon_sinks.h"
 #include "daemon_state.h"
 #include "persontrack/daemon/metadata_source.h"
 #include "persontrack/daemon/offline_replay.h"
@@ -151,6 +152,13 @@ void Daemon::start() {
                                     s.config.output.file.keep});
         } catch (const std::exception& e) {
             throw DaemonError("output.file.path " + std::string(e.what()), kExitCantCreat);
+        }
+    }
+    if (!s.config.output.mqtt.url.empty()) {
+        try {
+            mqtt_options(s.config.output.mqtt, s.info.prod_sn);  // password and CA files readable
+        } catch (const std::exception& e) {
+            throw DaemonError(e.what(), kExitConfig);
         }
     }
     if (!s.config.output.tcp.listen.empty()) {

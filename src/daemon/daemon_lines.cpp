@@ -103,6 +103,10 @@ std::string daemon_status_line(const StatusInputs& s) {
     j["last_packet_age_s"] = std::round(s.last_packet_age_s * 1000) / 1000;
     j["view_moving"] = s.view_moving;
     j["view_moves"] = s.view_moves;
+    if (s.mqtt)
+        j["mqtt"] = {{"connected", s.mqtt->connected}, {"published", s.mqtt->published},
+                     {"dropped", s.mqtt->dropped},     {"queued", s.mqtt->queued},
+                     {"connects", s.mqtt->connects},   {"connect_errors", s.mqtt->connect_errors}};
     return j.dump();
 }
 

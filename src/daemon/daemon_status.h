@@ -3,11 +3,13 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "daemon_state.h"
 #include "persontrack/numeric.h"
+#include "persontrack/output/mqtt_sink.h"
 
 namespace persontrack::daemon {
 
@@ -23,6 +25,7 @@ struct StatusInputs {
     int view_moves = 0;        // times it began to move since the start
     std::string timestamp_mode, source;
     double last_packet_age_s = 0;  // since the last datagram on the lidar port (or the start)
+    std::optional<output::MqttCounters> mqtt;  // when output.mqtt.url is set
 };
 
 std::string daemon_status_line(const StatusInputs& inputs);

@@ -48,7 +48,7 @@ public:
           next_status_(Steady::now() + status_period_),
           source_(s.options.replay_path.empty() ? "live" : "replay") {
         try {
-            sinks_.configure(s.config.output, s.version_now());
+            sinks_.configure(s.config.output, s.version_now(), geometry_.prod_sn);
         } catch (const std::exception& e) {
             spdlog::error("output: {}", e.what());  // start() checked these; keep running without
         }
@@ -107,7 +107,7 @@ private:
                                    fresh.output.tcp.disconnect_dropped,
                                    fresh.output.tcp.max_clients);
             const std::string version = daemon_version_line(geometry_, fresh.pipeline.preset);
-            sinks_.configure(fresh.output, version);
+            sinks_.configure(fresh.output, version, geometry_.prod_sn);
             set_log_level(fresh.log.level);
             {  // new clients learn the preset now running
                 std::lock_guard<std::mutex> lock(s_.version_mutex);
@@ -274,6 +274,7 @@ private:
             st.clients = s_.tcp->counters().clients;
             st.clients_dropped_lines = s_.tcp->counters().dropped_lines;
         }
+        st.mqtt = sinks_.mqtt_counters();
         return st;
     }
 

@@ -73,10 +73,25 @@ struct FileConfig {
     int keep = 3;            // rotated files kept: path.1 .. path.N
 };
 
+// output.mqtt (docs/mqtt.md): the stream's lines published to a broker.
+struct MqttConfig {
+    std::string url;  // "mqtt://host:1883" or "mqtts://host:8883"; "" disables
+    std::string ca_file, cert_file, key_file;  // mqtts: CA of the broker; optional client cert
+    std::string client_id;     // "": persontrack-SERIAL
+    std::string username;      // "": no login
+    std::string password_file;  // the password is its first line (never on the command line)
+    std::string topic_prefix;  // "": persontrack/SERIAL
+    int queue_messages = 1000;  // QoS 1 lines (zones, counts, errors) held while the broker is away
+    int keepalive_s = 30;
+    double reconnect_min_s = 0.5;  // backoff, doubling up to reconnect_max_s
+    double reconnect_max_s = 30.0;
+};
+
 struct OutputConfig {
     TcpConfig tcp;
     UdpConfig udp;
     FileConfig file;
+    MqttConfig mqtt;
     double status_interval_s = 1.0;
 };
 
