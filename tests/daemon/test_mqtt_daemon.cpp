@@ -83,7 +83,7 @@ TEST_CASE("persontrackd: retained status on MQTT, and the last will 'offline' on
     CHECK(late.on("pt/will/status").front().retain);
 }
 
-TEST_CASE("persontrackd: a broker that is down never stalls the sensor; queued lines follow",
+TEST_CASE("persontrackd: a broker that is down never stalls the sensor - queued lines follow",
           "[daemon][mqtt]") {
     // Proves the receive path never waits on MQTT: with nothing listening on the broker port
     // every scan is processed and TCP clients get every TRACKS; STATUS tells mqtt.connected
@@ -198,8 +198,8 @@ TEST_CASE("output.mqtt keys: defaults as shipped, bad values named", "[config][m
     CHECK(shipped.output.mqtt.keepalive_s == d.output.mqtt.keepalive_s);
     CHECK(shipped.output.mqtt.reconnect_min_s == d.output.mqtt.reconnect_min_s);
     CHECK(shipped.output.mqtt.reconnect_max_s == d.output.mqtt.reconnect_max_s);
-    const auto c = pd::parse_config("output:\n  mqtt: {url: \"mqtts://10.1.2.3\", username: u}\n",
-                                    "t.yaml");
+    const auto c =
+        pd::parse_config("output:\n  mqtt: {url: \"mqtts://10.1.2.3\", username: u}\n", "t.yaml");
     CHECK(c.output.mqtt.url == "mqtts://10.1.2.3");
     CHECK(c.output.mqtt.username == "u");
     auto error_of = [](const std::string& yaml) {

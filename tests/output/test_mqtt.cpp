@@ -68,7 +68,7 @@ TEST_CASE("mqtt URLs: scheme, host, port", "[mqtt]") {
     CHECK_FALSE(parse_mqtt_url("mqtt://user@h", u));
 }
 
-TEST_CASE("each line class goes to its topic with the same JSON; status and version retained",
+TEST_CASE("each line class goes to its topic with the same JSON - status and version retained",
           "[mqtt]") {
     // Proves the topic table: TRACKS -> tracks (QoS 0), ZONE -> zones, COUNTS -> counts,
     // ERROR -> errors (QoS 1), STATUS -> status and VERSION -> version (retained), payloads
@@ -170,7 +170,7 @@ TEST_CASE("the QoS 1 queue is bounded: past queue_messages lines are dropped and
     CHECK(sink.counters().published == 5);
 }
 
-TEST_CASE("a broker that stops reading never blocks publish; tracks are dropped, counted",
+TEST_CASE("a broker that stops reading never blocks publish - tracks are dropped, counted",
           "[mqtt]") {
     // Proves the caller's side never waits on the network: a SIGSTOPped broker (socket full)
     // and then no broker at all; every publish returns and the drops are counted.
@@ -195,7 +195,7 @@ TEST_CASE("a broker that stops reading never blocks publish; tracks are dropped,
     CHECK(sink.counters().dropped == before + 100);
 }
 
-TEST_CASE("mqtts: TLS with a CA made here; a wrong CA is refused and counted", "[mqtt]") {
+TEST_CASE("mqtts: TLS with a CA made here - a wrong CA is refused and counted", "[mqtt]") {
     // Proves the TLS path: the broker's certificate (for 127.0.0.1) is checked against
     // ca_file; lines arrive over TLS; another CA fails the handshake, is retried and counted.
     PT_REQUIRE_MOSQUITTO();
@@ -204,11 +204,14 @@ TEST_CASE("mqtts: TLS with a CA made here; a wrong CA is refused and counted", "
     const std::string d = dir.string();
     const std::string mk =
         "cd " + d +
-        " && openssl req -x509 -newkey rsa:2048 -nodes -days 2 -subj /CN=pt-test-ca"
+        " && openssl req -x509 -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes -days 2 "
+        "-subj /CN=pt-test-ca"
         " -keyout ca.key -out ca.crt"
-        " && openssl req -x509 -newkey rsa:2048 -nodes -days 2 -subj /CN=other-ca"
+        " && openssl req -x509 -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes -days 2 "
+        "-subj /CN=other-ca"
         " -keyout other.key -out other.crt"
-        " && openssl req -newkey rsa:2048 -nodes -subj /CN=127.0.0.1 -keyout server.key"
+        " && openssl req -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes -subj "
+        "/CN=127.0.0.1 -keyout server.key"
         " -out server.csr"
         " && printf 'subjectAltName=IP:127.0.0.1\\n' > san.ext"
         " && openssl x509 -req -in server.csr -CA ca.crt -CAkey ca.key -CAcreateserial -days 2"
