@@ -22,6 +22,13 @@ std::vector<Material> default_materials() {
         {"leather", 0.15, 0.05, 0.10},
         {"rubber", 0.06, 0.10, 0.05},
         {"door", 0.50, 0.0, 0.30},
+        // Dark and retro-reflective surfaces of the real captures (docs/simulator-realism.md):
+        // reflectivity 1-5 is common there (5th percentile within 12 m), > 100 on 0.4-1.1 %.
+        {"cotton_black", 0.03, 0.0, 0.08},   // black clothing
+        {"plastic_black", 0.02, 0.0, 0.06},  // black office chairs, monitors
+        {"leather_black", 0.04, 0.02, 0.06},
+        {"retro_tape", 3.0, 0.0, 0.40},  // safety-vest stripes (reads ~140)
+        {"retro_sign", 2.0, 0.0, 0.40},  // exit signs, number plates (reads ~120)
     };
 }
 

@@ -112,12 +112,19 @@ void parse_motion(const Ctx& cx, const YAML::Node& n, SensorMotion& m) {
 }
 
 void parse_sensor(const Ctx& cx, const YAML::Node& n, SensorSpec& s) {
-    cx.only(n, "sensor", {"metadata",       "lidar_mode",    "profile",        "position",
-                          "height",         "yaw",           "pitch",          "roll",
-                          "azimuth_window", "range_noise",   "min_range",      "max_range",
-                          "dropout",        "accel_noise_g", "gyro_noise_dps", "frame_id_start",
-                          "time_start",     "init_id",       "prod_sn",        "motion"});
+    cx.only(
+        n, "sensor",
+        {"metadata", "lidar_mode",    "profile",        "position",       "height",     "yaw",
+         "pitch",    "roll",          "azimuth_window", "range_noise",    "min_range",  "max_range",
+         "dropout",  "accel_noise_g", "gyro_noise_dps", "frame_id_start", "time_start", "init_id",
+         "prod_sn",  "motion",        "model"});
     if (n["motion"]) parse_motion(cx, n["motion"], s.motion);
+    if (n["model"]) {
+        std::string m;
+        cx.opt(n, "model", m, "sensor.");
+        if (m != "ideal" && m != "ouster") cx.fail(n["model"], "sensor.model", "ideal or ouster");
+        s.model = m == "ouster" ? SensorModel::Ouster : SensorModel::Ideal;
+    }
     cx.opt(n, "metadata", s.metadata, "sensor.");
     cx.opt(n, "lidar_mode", s.lidar_mode, "sensor.");
     cx.opt(n, "profile", s.profile, "sensor.");

@@ -17,6 +17,7 @@
 #include "persontrack/sim/rng.h"
 #include "persontrack/sim/sensor_model.h"
 #include "persontrack/sim/sensor_motion.h"
+#include "persontrack/sim/sensor_response.h"
 
 namespace persontrack::sim {
 
@@ -74,6 +75,9 @@ struct Simulator::State {
     Bins dyn_bins;
     std::vector<int> counts;
 
+    CastImage cast_img;  // the "ouster" model's noise-free cast, then its response
+    const FamilyResponse* family = nullptr;
+
     bool legacy = true;         // LEGACY profile: encoder counts, all-ones status
     uint32_t max_range_mm = 0;  // the profile's range field
 
@@ -91,6 +95,8 @@ struct Simulator::State {
     void place_persons(double t_frame, const std::vector<int>& prop_holder, FrameTruth& truth);
     void place_movers(double t_frame, FrameTruth& truth);
     void cast_scan(int index, SimFrame& out);
+    void setup_ouster_model();
+    void cast_ouster(int index, SimFrame& out);
     void shade_pixel(size_t i, Rng& rng, SimFrame& out);
     void fill_columns(uint64_t frame_ns, uint16_t frame_id, ouster::LidarScan& scan) const;
     void count_points(FrameTruth& truth) const;
@@ -193,6 +199,60 @@ void Simulator::State::setup() {
         static_groups.push_back(g);
     }
     build_bins(static_groups, static_bins);
+    if (sc.sensor.model == SensorModel::Ouster) setup_ouster_model();
+}
+
+void Simulator::State::setup_ouster_model() {
+    family = &family_response(info.prod_line);
+    CastImage& c = cast_img;
+    c.w = w;
+    c.h = h;
+    const size_t n = size_t(w) * h;
+    c.t.assign(n, 0.0f);
+    c.cosi.assign(n, 1.0f);
+    c.material.assign(n, -1);
+    c.measured.resize(n);
+    for (size_t i = 0; i < n; ++i) c.measured[i] = in_window[i % size_t(w)];
+    c.pixel_shift = info.pixel_shift_by_row;
+    c.column_spacing_deg = 360.0 / w;
+    const auto& alt = info.beam_altitude_angles;
+    const auto [lo, hi] = std::minmax_element(alt.begin(), alt.end());
+    c.row_spacing_deg = h > 1 ? (*hi - *lo) / (h - 1) : 1.0;
+}
+
+// The "ouster" model: cast every ray noise-free, then the sensor response of the whole image
+// (its mixed pixels and blooming need the neighbours); truth keeps the pixels that returned.
+void Simulator::State::cast_ouster(int index, SimFrame& out) {
+    const size_t n = size_t(w) * h;
+    for (size_t i = 0; i < n; ++i) {
+        cast_img.t[i] = 0;
+        cast_img.material[i] = -1;
+        double t;
+        int material;
+        uint32_t owner;
+        V3 nrm;
+        if (!in_window[i % size_t(w)] || !cast(i, t, material, owner, nrm) ||
+            t > sc.sensor.max_range_m)
+            continue;
+        cast_img.t[i] = float(t);
+        cast_img.material[i] = int16_t(material);
+        cast_img.cosi[i] = float(std::clamp(-dot(nrm, ray_d[i]), 0.05, 1.0));
+        out.owner[i] = owner;
+        const V3 q = ray_os[i] + ray_ds[i] * t;
+        out.hit_xyz[3 * i] = float(q.x);
+        out.hit_xyz[3 * i + 1] = float(q.y);
+        out.hit_xyz[3 * i + 2] = float(q.z);
+    }
+    ouster_response(cast_img, sc.materials, *family, mix_seed(opt.seed, uint64_t(index), 4),
+                    max_range_mm, out.scan);
+    for (size_t i = 0; i < n; ++i) {
+        if (out.scan.range[i] == 0) {
+            out.owner[i] = 0;
+            std::fill_n(&out.hit_xyz[3 * i], 3, 0.0f);
+        } else if (out.owner[i]) {
+            counts[out.owner[i]]++;
+        }
+    }
 }
 
 // IMU at 100 Hz: gravity seen through the sensor's tilt and its rotation rate (when it moves),
@@ -497,6 +557,7 @@ void Simulator::State::cast_scan(int index, SimFrame& out) {
     for (const auto& p : sc.persons) max_id = std::max(max_id, p.id);
     for (const auto& m : sc.movers) max_id = std::max(max_id, m.id);
     counts.assign(size_t(max_id) + 1, 0);
+    if (sc.sensor.model == SensorModel::Ouster) return cast_ouster(index, out);
     for (size_t i = 0; i < n; ++i) shade_pixel(i, rng, out);
 }
 

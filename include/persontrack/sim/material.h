@@ -14,7 +14,8 @@ struct Material {
 };
 
 // Built-in table: wall, floor, carpet, ceiling, wood, metal, glass, plastic, cardboard, skin,
-// hair, cotton_light, cotton_dark, denim, leather, rubber, door. Index 0 is "wall".
+// hair, cotton_light, cotton_dark, denim, leather, rubber, door, cotton_black, plastic_black,
+// leather_black, retro_tape, retro_sign. Index 0 is "wall".
 std::vector<Material> default_materials();
 
 // Index of name in table, or -1.

@@ -36,6 +36,11 @@ struct SensorMotion {
     bool any() const { return !turns.empty() || vibration.amplitude_deg > 0; }
 };
 
+// How returns are made of the cast: "ideal" (flat noise, random dropout, min range 0.8 m) or
+// "ouster" (fitted to the real captures, sim/sensor_response.h; ignores range_noise, dropout and
+// min_range).
+enum class SensorModel : uint8_t { Ideal, Ouster };
+
 struct SensorSpec {
     std::string metadata = "builtin:OS-1-32";  // or a metadata JSON path (relative to the file)
     std::string lidar_mode = "1024x10";        // 512x10, 512x20, 1024x10, 1024x20, 2048x10
@@ -56,6 +61,7 @@ struct SensorSpec {
     uint32_t init_id = 7340033;
     std::string prod_sn = "992101000280";
     SensorMotion motion;  // none by default: the sensor stays as mounted
+    SensorModel model = SensorModel::Ideal;
 };
 
 enum class Wall : uint8_t { South, North, West, East };  // y=0, y=W, x=0, x=L
