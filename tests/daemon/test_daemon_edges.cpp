@@ -136,14 +136,13 @@ TEST_CASE("persontrackd: a silent sensor is told to every client, in STATUS, and
     // no tracks; when data is back the tracks start afresh (no track continues from before the
     // silence) and new clients get no stale ERROR.
     const auto& all = pt_test::sim_packets(60);
-    const auto before = frames_of(all, 0, 30), after = frames_of(all, 30, 60);
-    REQUIRE(before.lidar == 30 * all.lidar_per_frame);
+    REQUIRE(frames_of(all, 0, 30).lidar == 30 * all.lidar_per_frame);
     pd::Daemon d(pt_test::loopback_config(
                      all.meta, "127.0.0.1",
-                     {{"sensor.no_data_timeout_s", "0.5"}, {"output.status_interval_s", "0.1"}}),
+                     {{"sensor.no_data_timeout_s", "1.5"}, {"output.status_interval_s", "0.1"}}),
                  pt_test::in_process());
     d.start();
-    std::this_thread::sleep_for(std::chrono::milliseconds(900));  // silent from the start
+    std::this_thread::sleep_for(std::chrono::milliseconds(1800));  // silent from the start
 
     pt_test::LineClient early(d.tcp_port());
     REQUIRE(early.connected());
@@ -157,16 +156,30 @@ TEST_CASE("persontrackd: a silent sensor is told to every client, in STATUS, and
     json status;
     std::vector<json> seen;
     REQUIRE(read_until_class(early, "STATUS", status, seen));
-    CHECK(status["last_packet_age_s"].get<double>() >= 0.5);
+    CHECK(status["last_packet_age_s"].get<double>() >= 1.5);
 
-    // Data: the walker is tracked.
-    REQUIRE(pt_test::send_packets(before, "127.0.0.1", d.lidar_port(), d.imu_port()) ==
-            before.datagrams.size());
+    // Data: the walker is tracked. Frame k+1 is sent once frame k-1's TRACKS came, so a slow
+    // (sanitizer) build skips no scan (newest wins would) and the walker is confirmed by 29.
+    auto feed = [&](int from, int to, std::vector<json>& got) {
+        json t;
+        for (int k = from; k < to; ++k) {
+            const auto frame = frames_of(all, k, k + 1);
+            REQUIRE(pt_test::send_packets(frame, "127.0.0.1", d.lidar_port(), d.imu_port()) ==
+                    frame.datagrams.size());
+            while (k > from && (got.empty() || got.back()["frame_id"] < k - 1)) {
+                REQUIRE(read_until_class(early, "TRACKS", t, seen));
+                got.push_back(t);
+            }
+        }
+        while (got.empty() || got.back()["frame_id"] < to - 1) {
+            REQUIRE(read_until_class(early, "TRACKS", t, seen));
+            got.push_back(t);
+        }
+    };
     seen.clear();
-    json tracks;
-    // (A scan may be skipped while the worker is busy, newest wins: read up to the last one.)
-    while (read_until_class(early, "TRACKS", tracks, seen) && tracks["frame_id"] < 29) {
-    }
+    std::vector<json> got;
+    feed(0, 30, got);
+    json tracks = got.back();
     REQUIRE(tracks["frame_id"] == 29);
     REQUIRE(tracks["tracks"].size() == 1);  // someone is claimed there before the silence
     // Age counts processed scans; under load the worker may skip some (newest wins).
@@ -180,7 +193,7 @@ TEST_CASE("persontrackd: a silent sensor is told to every client, in STATUS, and
     REQUIRE(read_until_class(early, "ERROR", error, seen, "no data from the sensor"));
     REQUIRE(read_until_class(early, "STATUS", status, seen));
     CHECK(status["tracks"] == 0);
-    CHECK(status["last_packet_age_s"].get<double>() >= 0.5);
+    CHECK(status["last_packet_age_s"].get<double>() >= 1.5);
     pt_test::LineClient during(d.tcp_port());
     REQUIRE(during.read_line(line));
     CHECK(class_of(line) == "VERSION");
@@ -188,21 +201,21 @@ TEST_CASE("persontrackd: a silent sensor is told to every client, in STATUS, and
     CHECK(json::parse(line)["message"].get<std::string>().rfind("no data from the sensor", 0) == 0);
 
     // Data again, frame ids running on: the old track does not continue.
-    REQUIRE(pt_test::send_packets(after, "127.0.0.1", d.lidar_port(), d.imu_port()) ==
-            after.datagrams.size());
     seen.clear();
-    REQUIRE(read_until_class(early, "TRACKS", tracks, seen));
-    CHECK(tracks["frame_id"] >= 30);
-    CHECK(tracks["tracks"].empty());  // the background is being rebuilt from this scan
-    do {
-        const int since = tracks["frame_id"].get<int>() - 30;
-        for (const auto& t : tracks["tracks"]) CHECK(t["age"].get<int>() <= since);
-    } while (tracks["frame_id"] < 59 && read_until_class(early, "TRACKS", tracks, seen));
+    got.clear();
+    feed(30, 60, got);
+    CHECK(got.front()["frame_id"] >= 30);
+    CHECK(got.front()["tracks"].empty());  // the background is being rebuilt from this scan
+    for (const auto& f : got) {
+        const int since = f["frame_id"].get<int>() - 30;
+        for (const auto& t : f["tracks"]) CHECK(t["age"].get<int>() <= since);
+    }
+    tracks = got.back();
     REQUIRE(tracks["frame_id"] == 59);
     REQUIRE(tracks["tracks"].size() == 1);  // and the walker is tracked again, as a new track
     CHECK(tracks["tracks"][0]["id"].get<int>() != id_before);
     REQUIRE(read_until_class(early, "STATUS", status, seen));
-    CHECK(status["last_packet_age_s"].get<double>() < 0.5);
+    CHECK(status["last_packet_age_s"].get<double>() < 1.5);
     pt_test::LineClient later(d.tcp_port());
     REQUIRE(later.read_line(line));
     CHECK(class_of(line) == "VERSION");

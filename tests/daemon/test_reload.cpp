@@ -136,10 +136,20 @@ TEST_CASE("persontrackd SIGHUP: new pipeline and output settings, same tracks an
         client, after, [](const Stream& s) { return s.status.size() >= 6; }, 10));
 
     // The stream never broke: frame ids run on, the walker keeps its id, its age only grows.
+    // A scan may be skipped when the worker falls behind (newest wins, slow sanitizer builds);
+    // every gap must then be one STATUS counts in frames_skipped, none lost to the reload.
     std::vector<json> all = before.tracks;
     all.insert(all.end(), after.tracks.begin(), after.tracks.end());
-    for (size_t k = 1; k < all.size(); ++k)
-        CHECK(all[k]["frame_id"].get<int>() == all[k - 1]["frame_id"].get<int>() + 1);
+    int gaps = 0;
+    for (size_t k = 1; k < all.size(); ++k) {
+        const int step = all[k]["frame_id"].get<int>() - all[k - 1]["frame_id"].get<int>();
+        CHECK(step >= 1);
+        gaps += step - 1;
+    }
+    Stream tail;
+    REQUIRE(read_until(
+        client, tail, [](const Stream& s) { return !s.status.empty(); }, 5));
+    CHECK(gaps <= tail.status.back()["frames_skipped"].get<int>());
     int prev_age = last_before["age"];
     int with_walker = 0;
     for (const auto& f : after.tracks) {

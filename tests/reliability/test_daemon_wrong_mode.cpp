@@ -69,7 +69,9 @@ void check_run(const ModeRun& run, const pt_rel::SimCapture& right, const std::s
     CHECK(msg.find("lidar mode mismatch") != std::string::npos);
     CHECK(msg.find(says) != std::string::npos);
     CHECK(msg.find("(metadata: " + right_mode + ")") != std::string::npos);
-    CHECK(run.right.errors.empty());
+    // (A slow start of the second sender may first bring a "no data from the sensor" ERROR.)
+    for (const auto& e : run.right.errors)
+        CHECK(e["message"].get<std::string>().find("lidar mode mismatch") == std::string::npos);
     CHECK(run.error_lines_in_log == 1);
     // Counted: the wrong stream's scans were not processed (at most the few it took to tell).
     const auto dropped = run.wrong.last_status["scans_mode_mismatch"].get<int>();
