@@ -21,16 +21,18 @@ struct Point {
 // OS1: OS-1-32-G FW 2.1.1 (2.9 at 2-3 m, 8.2 at 8-12 m); OS0: OS-0-32-U1 FW 2.2 (6.0 / 2.6);
 // OS2: OS-2-128 FW 2.3 (3.2 at 8-12 m; nearer than 4 m it sees little, taken as OS1's).
 const std::array<Point, 6> kOs1 = {{{0.25, 0.4}, {1, 1.2}, {2.5, 2.9}, {5, 5}, {10, 8}, {14, 8}}};
-const std::array<Point, 6> kOs0 = {{{0.25, 1.5}, {1, 4}, {2.5, 6}, {5, 4.5}, {10, 3.0}, {14, 2.6}}};
+const std::array<Point, 6> kOs0 = {{{0.25, 1.5}, {1, 4}, {2.5, 6}, {5, 4.5}, {10, 3.8}, {14, 3.2}}};
 const std::array<Point, 6> kOs2 = {
     {{0.25, 0.4}, {1, 1.2}, {2.5, 2.9}, {5, 3.1}, {10, 3.2}, {30, 3.2}}};
 
 const std::array<FamilyResponse, 3> kFamilies = {{
     // min range: shortest valid return 0.24 m (OS-0-128 FW 2.3), 0.27 m (OS-1-32-U0 FW 1.14).
     // divergence: Ouster data sheets (OS0 0.35 deg, OS1 0.18 deg, OS2 0.09 deg FWHM).
-    {"OS0", 1.0, 14, 0.25, 0.25},  // 0.35 sent; 0.25 gives OS-0-32's 0-4.6 % floating steps
-    {"OS1", 1.0, 14, 0.25, 0.18},
-    {"OS2", 1.0, 30, 0.25, 0.18},  // 0.09 sent, but OS-2-128 shows OS1's edge holes
+    // far exponent: OS0 reaches 35-50 m where OS1 reaches 100-120 (data sheets), and OS-0-32
+    // loses 5.5-25 % of surface pixels at 16-32 m (OS1: 2.9-4 %).
+    {"OS0", 1.0, 3, 0.25, 0.20},  // 0.35 sent; 0.20 gives OS-0's 0-4.6 % floating steps
+    {"OS1", 1.0, 2, 0.25, 0.18},
+    {"OS2", 1.0, 2, 0.25, 0.18},  // 0.09 sent, but OS-2-128 shows OS1's edge holes
 }};
 
 const std::array<Point, 6>& table_of(const FamilyResponse& f) {
@@ -40,8 +42,10 @@ const std::array<Point, 6>& table_of(const FamilyResponse& f) {
 // Mixed pixels: given the footprint straddles an edge, the share reported inside the gap and
 // the share lost (fitted to the depth-step figures of the real captures: 1.6-12 % of steps
 // floating, 1.2-9.5 % lost).
-constexpr double kFloat = 0.30, kEdgeLost = 0.05;
-constexpr double kBaseDropout = 0.006;  // unexplained isolated dropouts (small holes off edges)
+constexpr double kFloat = 0.30, kEdgeLost = 0.07;
+// Real 5x5 plane fits at their quietest: 2.5-4 mm within 8 m, 12-46 mm at 16-32 m.
+constexpr double kRoughnessM = 0.002, kRoughnessPerM = 0.0005;
+constexpr double kBaseDropout = 0.010;  // unexplained isolated dropouts (small holes off edges)
 // Retro-reflectors: blanking within +-3 rows (real: 6-51 % no return), some ghosts at their range.
 constexpr int kBloomRows = 3;
 constexpr double kBloomBlank = 0.35, kBloomGhost = 0.10;
@@ -136,7 +140,11 @@ void shade(const CastImage& c, const std::vector<Material>& mats, const FamilyRe
         scan.signal[i] = lost_signal(sig, rng);
         return;
     }
-    range += range_sigma_m(photons, t) * rng.normal();
+    // Surfaces are not planar to the millimetre (texture, seams, cloth folds, uneven floors): a
+    // perpendicular roughness, growing with the patch a window of pixels spans (so with range),
+    // that a ray at incidence i sees stretched by 1 / cos i.
+    const double rough = std::min((kRoughnessM + kRoughnessPerM * t) / c.cosi[i], 0.2);
+    range += std::hypot(range_sigma_m(photons, t), rough) * rng.normal();
     const uint32_t mm = uint32_t(std::clamp<double>(std::lround(range * 1000.0), 0.0, max_mm));
     if (mm == 0) return;
     scan.range[i] = mm;
@@ -188,7 +196,7 @@ double signal_per_reflectivity(const FamilyResponse& f, double r) {
     for (size_t k = 1; k < tb.size(); ++k)
         if (r <= tb[k].range_m) return f.signal_scale * lerp_log(tb[k - 1], tb[k], r);
     const double last = tb.back().range_m;
-    return f.signal_scale * tb.back().per_unit * (last * last) / (r * r);
+    return f.signal_scale * tb.back().per_unit * std::pow(last / r, f.far_exponent);
 }
 
 double range_sigma_m(double signal, double range_m) {

@@ -30,8 +30,10 @@ objects:
   - {name: pillar, type: cylinder, at: [18.0, 6.0], radius: 0.3, height: 3.2, material: wall}
   - {name: exit-sign, at: [29.9, 7.0], z: 2.2, size: [0.1, 0.6, 0.3], material: retro_sign}
   - {name: vest-panel, at: [8.0, 0.1], z: 1.0, size: [0.1, 0.8, 0.15], material: retro_tape}
-  - {name: hazard-tape, at: [4.0, 9.9], z: 0.9, size: [2.0, 0.1, 0.1], material: retro_tape}
+  - {name: hazard-tape, at: [4.0, 9.9], z: 0.9, size: [2.0, 0.1, 0.2], material: retro_tape}
   - {name: column-band, type: cylinder, at: [18.0, 6.0], z: 1.0, radius: 0.32, height: 0.15, material: retro_tape}
+  - {name: bollard-band, type: cylinder, at: [4.5, 6.5], z: 0.5, radius: 0.08, height: 0.5, material: retro_tape}
+  - {name: bollard, type: cylinder, at: [4.5, 6.5], radius: 0.07, height: 1.0, material: plastic}
   - {name: fire-sign, at: [0.1, 2.0], z: 1.6, size: [0.1, 0.4, 0.4], material: retro_sign}
   - {name: cabinet, at: [0.35, 8.3], size: [0.5, 0.9, 1.1], material: wood}
   - {name: bin, type: cylinder, at: [6.0, 2.0], radius: 0.2, height: 0.6, material: plastic_black}

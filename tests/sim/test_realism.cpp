@@ -81,8 +81,11 @@ eval::ScanStats sim_stats(const std::string& meta, const ouster::SensorInfo& rea
     const ouster::XYZLut lut = ouster::make_xyz_lut(simulator.info());
     eval::ScanStatsAccumulator acc;
     sim::SimFrame f;
-    for (int i = 0; i < 2; ++i) {
-        simulator.frame(i * 5, f);
+    // Four frames of a 32-beam table, two of a wider one: enough depth steps and band pixels
+    // for figures steady to a few tenths of a percent.
+    const int frames = simulator.info().pixels_per_column <= 32 ? 4 : 2;
+    for (int i = 0; i < frames; ++i) {
+        simulator.frame(i * 3, f);
         eval::accumulate(eval::make_scan_images(f.scan, simulator.info(), lut), acc);
     }
     return eval::finish(acc);
@@ -90,9 +93,10 @@ eval::ScanStats sim_stats(const std::string& meta, const ouster::SensorInfo& rea
 
 struct Spread {
     double lo = INFINITY, hi = -INFINITY;
-    // The stated margin: a quarter of the spread, and 10 % of its top, either side.
-    double margin() const { return 0.25 * (hi - lo) + 0.1 * std::fabs(hi); }
-    bool holds(double v) const { return v >= lo - margin() && v <= hi + margin(); }
+    // The stated margin: 30 % below the lowest real figure and above the highest.
+    double low() const { return lo - 0.3 * std::fabs(lo); }
+    double high() const { return hi + 0.3 * std::fabs(hi); }
+    bool holds(double v) const { return v >= low() && v <= high(); }
 };
 
 }  // namespace
@@ -121,7 +125,7 @@ TEST_CASE("realism: the ouster sensor model lies inside the real captures' sprea
             if (scene_figure(key) || !spread.count(key) || std::isnan(v)) continue;
             const Spread& s = spread.at(key);
             INFO(meta << ": " << key << " = " << v << ", real " << s.lo << " .. " << s.hi
-                      << " (margin " << s.margin() << ")");
+                      << " (with the margin " << s.low() << " .. " << s.high() << ")");
             CHECK(s.holds(v));
             ++checked;
         }

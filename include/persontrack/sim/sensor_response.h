@@ -18,7 +18,7 @@ namespace persontrack::sim {
 struct FamilyResponse {
     const char* family;
     double signal_scale;    // x the shared range-response table (signal per reflectivity unit)
-    double far_scale_m;     // range beyond which the return falls as 1/r^2
+    double far_exponent;    // beyond the table the return falls as 1/r^far_exponent
     double min_range_m;     // shortest range reported
     double divergence_deg;  // beam footprint width (FWHM)
 };
