@@ -4,6 +4,8 @@
 // refused or lost connection is always retried (libmosquitto's own loop gives up on TLS and
 // authentication errors). Each connection attempt gets a fresh client; the QoS 1 messages it
 // left unacknowledged are resent first on the next one.
+// (mosquitto_new() sets SIGPIPE to SIG_IGN for the process: its sockets are written with
+// write(2), and a broker closing on us must be an error here, never the daemon's death.)
 #include "persontrack/output/mqtt_sink.h"
 
 #include <mosquitto.h>

@@ -220,3 +220,36 @@ TEST_CASE("output.mqtt keys: defaults as shipped, bad values named", "[config][m
               .find("output.mqtt.queue_messages: must be between 1 and 1000000") !=
           std::string::npos);
 }
+
+TEST_CASE("persontrackd SIGHUP with a new MQTT topic prefix: goodbye on the old, status on the new",
+          "[daemon][mqtt][reload]") {
+    // Proves output.mqtt is reloaded: the old connection ends cleanly ("offline" retained on
+    // the old prefix, published by the daemon itself) and STATUS lines go to the new prefix.
+    PT_REQUIRE_MOSQUITTO();
+    const auto dir = pt_test::scratch_dir("mqtt-reload");
+    Broker broker(dir);
+    REQUIRE(broker.start());
+    const std::string cfg = (dir / "persontrack.yaml").string();
+    auto write_config = [&](const std::string& prefix) {
+        std::ofstream(cfg) << "output:\n  status_interval_s: 0.1\n  mqtt:\n    url: \""
+                           << broker.url() << "\"\n    topic_prefix: " << prefix << "\n";
+    };
+    write_config("pt/old");
+    Subscriber sub(broker.port(), "pt/#");
+    REQUIRE(sub.wait_subscribed(5));
+    const auto& p = pt_test::sim_packets(5);
+    auto args = pt_test::loopback_daemon_args(p.meta, {"--config", cfg});
+    pt_test::Child d(args, (dir / "daemon.log").string());
+    REQUIRE(sub.wait_count("pt/old/status", 1, 10));
+    write_config("pt/new");
+    d.signal(SIGHUP);
+    REQUIRE(d.wait_log("reloaded " + cfg, 5));
+    REQUIRE(sub.wait_count("pt/new/status", 1, 5));
+    CHECK(json::parse(sub.on("pt/new/status").back().payload)["class"] == "STATUS");
+    CHECK(sub.on("pt/old/status").back().payload == kOffline);
+    CHECK(d.running());
+    d.signal(SIGTERM);
+    CHECK(d.wait(10) == 0);
+    // A clean stop says goodbye too.
+    REQUIRE(wait_until([&] { return sub.on("pt/new/status").back().payload == kOffline; }, 5));
+}
