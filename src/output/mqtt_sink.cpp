@@ -1,5 +1,6 @@
-// The MQTT sink (mqtt_sink.h). libmosquitto is driven from this sink's own thread with
-// mosquitto_loop(), not mosquitto_loop_start(): the thread owns the client outright, so the
+// The MQTT sink (mqtt_sink.h). libmosquitto is driven from this sink's own thread (poll() on
+// its socket and an eventfd the caller rings, then mosquitto_loop_read/write/misc), not with
+// mosquitto_loop_start(): the thread owns the client outright, so the
 // pipeline's thread never enters libmosquitto, the QoS 1 queue and its bound are ours, and a
 // refused or lost connection is always retried (libmosquitto's own loop gives up on TLS and
 // authentication errors). Each connection attempt gets a fresh client; the QoS 1 messages it
@@ -9,6 +10,9 @@
 #include "persontrack/output/mqtt_sink.h"
 
 #include <mosquitto.h>
+#include <poll.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -42,7 +46,7 @@ constexpr const char* kOffline = R"({"class":"STATUS","state":"offline"})";
 constexpr size_t kInflight = 100;  // QoS 1 messages handed to libmosquitto at once
 constexpr size_t kFastQueue = 8;   // TRACKS waiting for the next loop turn
 constexpr size_t kEvents = 8;      // connection events kept for the caller's log
-constexpr int kLoopMs = 10;        // a loop turn: the most a line waits to be sent
+constexpr int kLoopMs = 100;       // a turn without socket activity or a new line: keep-alive
 constexpr double kConnectTimeoutS = 10.0;
 
 void lib_init() {
@@ -124,6 +128,9 @@ MqttSink::MqttSink(MqttSinkOptions options) : o_(std::move(options)) {
     url_ = std::string(o_.broker.tls ? "mqtts://" : "mqtt://") + o_.broker.host + ":" +
            std::to_string(o_.broker.port);
     backoff_s_ = o_.reconnect_min_s;
+    wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+    if (wake_fd_ < 0)
+        throw std::runtime_error(std::string("mqtt: eventfd: ") + std::strerror(errno));
     thread_ = std::thread([this] { run(); });
 }
 
@@ -133,7 +140,9 @@ MqttSink::~MqttSink() {
         stop_ = true;
     }
     cv_.notify_all();
+    wake();
     thread_.join();
+    ::close(wake_fd_);
 }
 
 std::string MqttSink::topic(MqttTopic t) const { return o_.topic_prefix + "/" + row(t).suffix; }
@@ -143,6 +152,11 @@ void MqttSink::publish_line(const std::string& line) {
 }
 
 void MqttSink::publish(MqttTopic t, const std::string& payload) {
+    if (hold(t, payload)) wake();
+}
+
+// The line into its slot or queue; false when it was dropped (nothing for the thread to do).
+bool MqttSink::hold(MqttTopic t, const std::string& payload) {
     std::lock_guard<std::mutex> lock(mu_);
     if (t == MqttTopic::status) {
         status_ = payload;
@@ -153,7 +167,7 @@ void MqttSink::publish(MqttTopic t, const std::string& payload) {
     } else if (row(t).qos == 0) {
         if (!c_.connected) {
             ++c_.dropped;  // no one to send it to: tracks are live or not at all
-            return;
+            return false;
         }
         if (fast_.size() >= kFastQueue) {
             fast_.pop_front();
@@ -163,11 +177,12 @@ void MqttSink::publish(MqttTopic t, const std::string& payload) {
     } else {
         if (c_.queued >= o_.queue_messages) {
             ++c_.dropped;  // the bound: a broker away for long loses the newest, counted
-            return;
+            return false;
         }
         reliable_.push_back({t, payload});
         ++c_.queued;
     }
+    return true;
 }
 
 MqttCounters MqttSink::counters() const {
@@ -323,6 +338,33 @@ void MqttSink::pump() {
     if (!ok) lost("publish failed: connection lost");
 }
 
+// One turn of the client: wait for the socket, a new line (the eventfd) or the timeout, then
+// let libmosquitto read (harmless without data; TLS may hold decrypted bytes poll cannot see),
+// write what is pending, and keep the connection alive.
+int MqttSink::turn(int timeout_ms) {
+    const int sock = mosquitto_socket(mosq_);
+    if (sock < 0) return MOSQ_ERR_NO_CONN;
+    pollfd p[2] = {
+        {sock, static_cast<short>(POLLIN | (mosquitto_want_write(mosq_) ? POLLOUT : 0)), 0},
+        {wake_fd_, POLLIN, 0}};
+    if (::poll(p, 2, timeout_ms) < 0 && errno != EINTR) return MOSQ_ERR_ERRNO;
+    if (p[1].revents & POLLIN) {
+        uint64_t n = 0;
+        if (::read(wake_fd_, &n, sizeof n) < 0) {
+        }  // nothing to do: the ring only ends the wait
+    }
+    int rc = mosquitto_loop_read(mosq_, 1);
+    if (rc == MOSQ_ERR_SUCCESS && mosquitto_want_write(mosq_)) rc = mosquitto_loop_write(mosq_, 1);
+    if (rc == MOSQ_ERR_SUCCESS) rc = mosquitto_loop_misc(mosq_);
+    return rc;
+}
+
+void MqttSink::wake() {
+    const uint64_t one = 1;
+    if (::write(wake_fd_, &one, sizeof one) < 0) {
+    }  // EAGAIN: the counter is full, so the thread is awake anyway
+}
+
 void MqttSink::run() {
     std::unique_lock<std::mutex> lock(mu_);
     while (!stop_) {
@@ -334,7 +376,7 @@ void MqttSink::run() {
             continue;
         }
         lock.unlock();
-        const int rc = mosquitto_loop(mosq_, kLoopMs, 1);
+        const int rc = turn(kLoopMs);
         if (rc != MOSQ_ERR_SUCCESS) {
             lost(!refused_.empty() ? "connection refused: " + refused_
                  : connected_      ? "connection lost: " + error_text(rc)
@@ -365,7 +407,7 @@ void MqttSink::shut_down() {
         return !reliable_.empty();
     };
     while (connected_ && (pending() || !unacked_.empty()) && Clock::now() < end) {
-        if (mosquitto_loop(mosq_, kLoopMs, 1) != MOSQ_ERR_SUCCESS) break;
+        if (turn(kLoopMs) != MOSQ_ERR_SUCCESS) break;
         pump();
     }
     int mid = 0;
@@ -374,11 +416,11 @@ void MqttSink::shut_down() {
         mosquitto_publish(mosq_, &mid, status.c_str(), static_cast<int>(std::strlen(kOffline)),
                           kOffline, 1, true) == MOSQ_ERR_SUCCESS) {
         while (acked_other_ != mid && Clock::now() < end + std::chrono::milliseconds(500))
-            if (mosquitto_loop(mosq_, kLoopMs, 1) != MOSQ_ERR_SUCCESS) break;
+            if (turn(kLoopMs) != MOSQ_ERR_SUCCESS) break;
     }
     if (mosq_) {
         mosquitto_disconnect(mosq_);
-        mosquitto_loop(mosq_, kLoopMs, 1);
+        turn(0);
         mosquitto_destroy(mosq_);
     }
     mosq_ = nullptr;

@@ -9,6 +9,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -18,7 +19,7 @@
 #include <thread>
 #include <vector>
 
-#include "daemon/process.h"
+#include "../daemon/process.h"
 
 namespace pt_test {
 
@@ -139,6 +140,7 @@ public:
                                    std::string(static_cast<const char*>(msg->payload),
                                                static_cast<size_t>(msg->payloadlen)),
                                    msg->qos, msg->retain});
+                ++s->total_;
             });
         mosquitto_connect(m_, "127.0.0.1", port, 5);
         mosquitto_loop_start(m_);
@@ -161,6 +163,7 @@ public:
             if (r.topic == topic) out.push_back(r);
         return out;
     }
+    size_t total() const { return total_.load(); }  // messages received, cheap to poll
     bool wait_count(const std::string& topic, size_t n, double timeout_s) {
         return wait_until([&] { return on(topic).size() >= n; }, timeout_s);
     }
@@ -169,6 +172,7 @@ private:
     std::string filter_;
     mosquitto* m_ = nullptr;
     std::atomic<bool> subscribed_{false};
+    std::atomic<size_t> total_{0};
     std::mutex mu_;
     std::vector<Received> got_;
 };

@@ -3,8 +3,8 @@
 // up), ZONE / COUNTS / ERROR QoS 1 held in a bounded queue until the broker acknowledges them
 // (resent after a reconnect), STATUS and VERSION retained, the last will "offline" on .../status.
 // One thread of its own runs libmosquitto's loop, connects and reconnects with backoff; the
-// caller's publish() only takes a mutex and appends: a broker that is down or slow never
-// blocks the pipeline.
+// caller's publish() only appends under a mutex and rings an eventfd: a broker that is down or slow
+// never blocks the pipeline.
 #pragma once
 
 #include <atomic>
@@ -93,6 +93,9 @@ private:
     };
     using Clock = std::chrono::steady_clock;
 
+    bool hold(MqttTopic t, const std::string& payload);
+    void wake();
+    int turn(int timeout_ms);
     void run();
     void start_connect();
     void lost(const std::string& why);
@@ -116,6 +119,7 @@ private:
     std::vector<MqttEvent> events_;
     MqttCounters c_;
     bool stop_ = false;
+    int wake_fd_ = -1;  // eventfd: a new line ends the thread's poll()
     // The thread's own.
     mosquitto* mosq_ = nullptr;
     bool connected_ = false;
