@@ -1,5 +1,6 @@
 // A Scenario written back as a scenario file (tools/scenarios/README.md): fixed key order and
 // 3-decimal numbers, so the same scenario always gives the same bytes.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -41,11 +42,32 @@ void write_sensor(std::ostream& o, const SensorSpec& s) {
     if (s.azimuth_window[0] != 0 || s.azimuth_window[1] != 360)
         o << "  azimuth_window: [" << num(s.azimuth_window[0]) << ", " << num(s.azimuth_window[1])
           << "]\n";
+    if (s.model == SensorModel::Ouster) o << "  model: ouster\n";
     const SensorSpec d;
     if (s.range_noise_m != d.range_noise_m) o << "  range_noise: " << num(s.range_noise_m) << "\n";
     if (s.min_range_m != d.min_range_m) o << "  min_range: " << num(s.min_range_m) << "\n";
     if (s.max_range_m != d.max_range_m) o << "  max_range: " << num(s.max_range_m) << "\n";
     if (s.dropout != d.dropout) o << "  dropout: " << num(s.dropout) << "\n";
+    if (s.accel_noise_g != d.accel_noise_g)
+        o << "  accel_noise_g: " << num(s.accel_noise_g) << "\n";
+    if (s.gyro_noise_dps != d.gyro_noise_dps)
+        o << "  gyro_noise_dps: " << num(s.gyro_noise_dps) << "\n";
+    if (s.frame_id_start != d.frame_id_start) o << "  frame_id_start: " << s.frame_id_start << "\n";
+    if (s.time_start_s != d.time_start_s) o << "  time_start: " << num(s.time_start_s) << "\n";
+    if (s.init_id != d.init_id) o << "  init_id: " << s.init_id << "\n";
+    if (s.prod_sn != d.prod_sn) o << "  prod_sn: \"" << s.prod_sn << "\"\n";
+    if (!s.motion.any()) return;
+    o << "  motion:\n";
+    if (!s.motion.turns.empty()) o << "    turns:\n";
+    for (const SensorTurn& t : s.motion.turns)
+        o << "      - {at: " << num(t.at) << ", over: " << num(t.over)
+          << ", yaw: " << num(t.yaw_deg) << ", pitch: " << num(t.pitch_deg)
+          << ", roll: " << num(t.roll_deg) << "}\n";
+    const SensorVibration& v = s.motion.vibration;
+    if (v.amplitude_deg > 0)
+        o << "    vibration: {amplitude: " << num(v.amplitude_deg)
+          << ", frequency: " << num(v.frequency_hz) << ", from: " << num(v.from)
+          << ", to: " << num(std::min(v.to, 3600.0)) << "}\n";
 }
 
 void write_room(std::ostream& o, const RoomSpec& r) {

@@ -209,3 +209,30 @@ TEST_CASE("built-in sensors carry the beam tables of the real units", "[sim][ran
         CHECK(mine.prod_line == real.prod_line);
     }
 }
+
+TEST_CASE("every hand-made scenario written back by scenario_yaml simulates the same",
+          "[sim][random]") {
+    // The writer is the generator's, but it must hold for any scene: the suite's files and the
+    // moving-sensor ones, re-written, parse to a file that writes identically and give the same
+    // truth and ranges.
+    std::vector<std::filesystem::path> files;
+    for (const char* dir : {"tools/scenarios", "tests/scenarios"})
+        for (const auto& e : std::filesystem::directory_iterator(pt_test::source_dir() / dir))
+            if (e.path().extension() == ".yaml") files.push_back(e.path());
+    REQUIRE(files.size() >= 12);
+    for (const auto& f : files) {
+        INFO(f.filename().string());
+        const sim::Scenario orig = sim::load_scenario(f.string());
+        const std::string yaml = sim::scenario_yaml(orig);
+        const sim::Scenario back = sim::parse_scenario(yaml, f.string(), f.parent_path().string());
+        CHECK(sim::scenario_yaml(back) == yaml);
+        sim::Simulator a(orig, 1), b(back, 1);
+        REQUIRE(a.frame_count() == b.frame_count());
+        sim::SimFrame fa, fb;
+        const int i = a.frame_count() / 2;
+        a.frame(i, fa);
+        b.frame(i, fb);
+        CHECK(sim::truth_line(fa.truth) == sim::truth_line(fb.truth));
+        CHECK(fa.scan.range == fb.scan.range);
+    }
+}
