@@ -54,6 +54,7 @@ TEST_CASE("sim needs a scenario or --random, and an output", "[sim][random][cli]
     const auto dir = pt_test::scratch_dir("sim-random-usage");
     CHECK(run("sim --out " + (dir / "x.pcap").string(), dir) == kExitUsage);
     CHECK(run("sim --random 3", dir) == kExitUsage);
+    CHECK(run("sim --random -1 --write-scenario " + (dir / "n.yaml").string(), dir) == kExitUsage);
     CHECK(run("sim " + pt_test::scenario_path("baseline") + " --random 3 --out " +
                   (dir / "x.pcap").string(),
               dir) == kExitUsage);

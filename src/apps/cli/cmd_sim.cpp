@@ -111,7 +111,8 @@ void add_sim(CLI::App& app, int& exit_code) {
     cmd->add_option("scenario", o->scenario, "Scenario YAML file (or --random SEED)");
     cmd->add_option("--random", o->random,
                     "Generate a random scenario from this seed instead (place, sensor, mount, "
-                    "persons, movers; same seed = same scenario)");
+                    "persons, movers; same seed = same scenario)")
+        ->check(CLI::NonNegativeNumber);
     cmd->add_option("--write-scenario", o->write_scenario,
                     "With --random: write the generated scenario here as YAML (editable, "
                     "simulates like any scenario file)");
