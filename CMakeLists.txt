@@ -66,7 +66,7 @@ function(persontrack_layer name dir)
   target_link_libraries(${name} ${scope} ${ARGN})
 endfunction()
 
-persontrack_layer(pt_ouster ouster nlohmann_json::nlohmann_json OpenSSL::Crypto Boost::boost)
+persontrack_layer(pt_ouster ouster nlohmann_json::nlohmann_json OpenSSL::Crypto Boost::boost Eigen3::Eigen)
 persontrack_layer(pt_io io pt_ouster PkgConfig::PCAP Boost::boost Threads::Threads)
 persontrack_layer(pt_perception perception pt_ouster Eigen3::Eigen)
 persontrack_layer(pt_sim sim pt_io pt_ouster yaml-cpp Eigen3::Eigen PNG::PNG nlohmann_json::nlohmann_json)

@@ -90,9 +90,7 @@ std::vector<int> integers(const Field& f) {
 Mat4 mat4(const Field& f) {
     const std::vector<double> v = numbers(f);
     if (v.size() != 16) fail(f.name, "must hold 16 numbers (a row-major 4x4 matrix)");
-    Mat4 m;
-    for (int i = 0; i < 16; ++i) m[i] = v[i];
-    return m;
+    return Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(v.data());
 }
 
 LidarProfile lidar_profile(const Field& f) {
@@ -264,18 +262,18 @@ void read_transforms(const Sections& s, SensorInfo& info) {
                        {s.r, "lidar_origin_to_beam_origin_mm"}});
         f.value)
         info.lidar_origin_to_beam_origin_mm = number(f);
-    info.beam_to_lidar_transform = identity_mat4();
-    info.beam_to_lidar_transform[3] = info.lidar_origin_to_beam_origin_mm;
+    info.beam_to_lidar_transform = Mat4::Identity();
+    info.beam_to_lidar_transform(0, 3) = info.lidar_origin_to_beam_origin_mm;
     if (auto f = find(
             {{s.bi, "beam_intrinsics.beam_to_lidar_transform"}, {s.r, "beam_to_lidar_transform"}});
         f.value)
         info.beam_to_lidar_transform = mat4(f);
-    info.lidar_to_sensor_transform = {-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 36.18, 0, 0, 0, 1};
+    info.lidar_to_sensor_transform << -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 36.18, 0, 0, 0, 1;
     if (auto f = find({{s.li, "lidar_intrinsics.lidar_to_sensor_transform"},
                        {s.r, "lidar_to_sensor_transform"}});
         f.value)
         info.lidar_to_sensor_transform = mat4(f);
-    info.imu_to_sensor_transform = {1, 0, 0, 6.253, 0, 1, 0, -11.775, 0, 0, 1, 7.645, 0, 0, 0, 1};
+    info.imu_to_sensor_transform << 1, 0, 0, 6.253, 0, 1, 0, -11.775, 0, 0, 1, 7.645, 0, 0, 0, 1;
     if (auto f = find(
             {{s.ii, "imu_intrinsics.imu_to_sensor_transform"}, {s.r, "imu_to_sensor_transform"}});
         f.value)

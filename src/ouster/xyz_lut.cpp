@@ -23,7 +23,7 @@ XYZLut make_xyz_lut(const SensorInfo& info) {
     lut.offset.assign(size_t(w) * h * 3, 0.0);
 
     const Mat4& b = info.beam_to_lidar_transform;
-    const double bx = b[3], bz = b[11];
+    const double bx = b(0, 3), bz = b(2, 3);
     // The SDK uses the x/z norm of the beam offset only when there is a z component.
     const double beam_dist_mm = bz != 0.0 ? std::sqrt(bx * bx + bz * bz) : bx;
     const Mat4& t = info.lidar_to_sensor_transform;
@@ -42,10 +42,10 @@ XYZLut make_xyz_lut(const SensorInfo& info) {
                                  -d[2] * beam_dist_mm + bz};
             const size_t i = (size_t(u) * w + v) * 3;
             for (int r = 0; r < 3; ++r) {
-                const double* row = &t[r * 4];
-                lut.direction[i + r] = (row[0] * d[0] + row[1] * d[1] + row[2] * d[2]) * kRangeUnit;
+                lut.direction[i + r] =
+                    (t(r, 0) * d[0] + t(r, 1) * d[1] + t(r, 2) * d[2]) * kRangeUnit;
                 lut.offset[i + r] =
-                    (row[0] * o[0] + row[1] * o[1] + row[2] * o[2] + row[3]) * kRangeUnit;
+                    (t(r, 0) * o[0] + t(r, 1) * o[1] + t(r, 2) * o[2] + t(r, 3)) * kRangeUnit;
             }
         }
     }

@@ -11,39 +11,39 @@ namespace {
 // Rotates v about the lateral axis so that "down" swings forward (+x) by a.
 V3 swing_forward(V3 v, double a) {
     const double c = std::cos(a), s = std::sin(a);
-    return {v.x * c - v.z * s, v.y, v.x * s + v.z * c};
+    return {v.x() * c - v.z() * s, v.y(), v.x() * s + v.z() * c};
 }
 // Rotates v about the forward axis so that "down" swings out to side (+1 left, -1 right) by a.
 V3 swing_out(V3 v, double a, double side) {
     const double c = std::cos(a), s = std::sin(a) * side;
-    return {v.x, v.y * c - v.z * s, v.y * s + v.z * c};
+    return {v.x(), v.y() * c - v.z() * s, v.y() * s + v.z() * c};
 }
 
-constexpr V3 kDown{0, 0, -1};
+const V3 kDown{0, 0, -1};
 
 // Local (person) frame -> room frame, and the local box around everything added.
 struct Placer {
     Frame3 f;
     V3 origin;
-    V3 lo{1e9, 1e9, 1e9}, hi{-1e9, -1e9, -1e9};
+    V3 lo, hi;
     std::vector<Primitive>* out;
 
     void add(Primitive p) {  // p in local coordinates
         V3 a, b;
         bounding_box(p, a, b);
-        lo = {std::min(lo.x, a.x), std::min(lo.y, a.y), std::min(lo.z, a.z)};
-        hi = {std::max(hi.x, b.x), std::max(hi.y, b.y), std::max(hi.z, b.z)};
-        p.c = origin + f.to_world(p.c);
-        p.b = origin + f.to_world(p.b);
-        p.f = compose(f, p.f);
+        lo = lo.cwiseMin(a);
+        hi = hi.cwiseMax(b);
+        p.c = origin + f * p.c;
+        p.b = origin + f * p.b;
+        p.f = f * p.f;
         out->push_back(p);
     }
     TruthBox box(double heading) const {
         TruthBox t;
-        t.centre = origin + f.to_world((lo + hi) * 0.5);
-        t.length = hi.x - lo.x;
-        t.width = hi.y - lo.y;
-        t.height = hi.z - lo.z;
+        t.centre = origin + f * ((lo + hi) * 0.5);
+        t.length = hi.x() - lo.x();
+        t.width = hi.y() - lo.y();
+        t.height = hi.z() - lo.z();
         t.heading = heading;
         return t;
     }
@@ -71,12 +71,12 @@ TruthBox add_person(const PersonSpec& spec, const BodyState& st, const MaterialI
         const V3 out_dir = swing_out(kDown, j.hip_abd[i], side);
         knee[i] = hip[i] + swing_forward(out_dir, j.hip_flex[i]) * thigh;
         ankle[i] = knee[i] + swing_forward(out_dir, j.hip_flex[i] - j.knee_flex[i]) * shin;
-        lowest = std::min(lowest, ankle[i].z - foot_h);
+        lowest = std::min(lowest, ankle[i].z() - foot_h);
     }
     const V3 pelvis{0, 0, -lowest + j.lift};
 
-    Placer pl{yaw_frame(st.heading), V3{st.x, st.y, 0}, {}, {}, &out};
-    const Frame3 ident;
+    Placer pl{yaw_frame(st.heading), V3{st.x, st.y, 0}, V3::Zero(), V3::Zero(), &out};
+    const Frame3 ident = Frame3::Identity();
     for (int i = 0; i < 2; ++i) {
         const V3 h = pelvis + hip[i], k = pelvis + knee[i], a = pelvis + ankle[i];
         pl.add(make_capsule(h, k, 0.037 * H * B, trousers, owner));
@@ -88,7 +88,7 @@ TruthBox add_person(const PersonSpec& spec, const BodyState& st, const MaterialI
                           ident, trousers, owner));
 
     const Frame3 torso = ypr_frame(0, j.torso_pitch, -j.torso_roll);
-    auto at = [&](V3 l) { return pelvis + torso.to_world(l); };
+    auto at = [&](const V3& l) -> V3 { return pelvis + torso * l; };
     pl.add(make_ellipsoid(at({0, 0, 0.155 * H}), {0.064 * H * B, 0.098 * H * B, 0.165 * H}, torso,
                           shirt, owner));
     const V3 sh[2] = {at({0, sh_hw * 0.82, torso_len - 0.025 * H}),
@@ -99,14 +99,14 @@ TruthBox add_person(const PersonSpec& spec, const BodyState& st, const MaterialI
     pl.add(make_capsule(neck, at({0.005 * H, 0, torso_len + 0.04 * H}), 0.028 * H, skin, owner));
     const V3 head = at({0.008 * H, 0, torso_len + 0.04 * H + 0.062 * H});
     pl.add(make_ellipsoid(head, {0.057 * H, 0.047 * H, 0.064 * H}, torso, skin, owner));
-    pl.add(make_ellipsoid(head + torso.to_world({-0.008 * H, 0, 0.014 * H}),
+    pl.add(make_ellipsoid(head + torso * V3{-0.008 * H, 0, 0.014 * H},
                           {0.055 * H, 0.048 * H, 0.054 * H}, torso, hair, owner));
     // Arms in the torso frame.
     for (int i = 0; i < 2; ++i) {
         const double side = i == 0 ? 1.0 : -1.0;
         const V3 out_dir = swing_out(kDown, j.shoulder_abd[i], side);
-        const V3 u = torso.to_world(swing_forward(out_dir, j.shoulder_flex[i]));
-        const V3 f = torso.to_world(swing_forward(out_dir, j.shoulder_flex[i] + j.elbow_flex[i]));
+        const V3 u = torso * swing_forward(out_dir, j.shoulder_flex[i]);
+        const V3 f = torso * swing_forward(out_dir, j.shoulder_flex[i] + j.elbow_flex[i]);
         const V3 elbow = sh[i] + u * upper_arm;
         pl.add(make_capsule(sh[i], elbow, 0.026 * H * B, shirt, owner));
         pl.add(make_capsule(elbow, elbow + f * forearm, 0.021 * H * B, skin, owner));
@@ -122,8 +122,8 @@ TruthBox add_person(const PersonSpec& spec, const BodyState& st, const MaterialI
 TruthBox add_mover(const MoverSpec& spec, const MoverState& st, int material, uint32_t owner,
                    std::vector<Primitive>& out) {
     const uint8_t mat = uint8_t(material);
-    const Frame3 ident;
-    Placer pl{yaw_frame(st.heading), V3{st.x, st.y, 0}, {}, {}, &out};
+    const Frame3 ident = Frame3::Identity();
+    Placer pl{yaw_frame(st.heading), V3{st.x, st.y, 0}, V3::Zero(), V3::Zero(), &out};
     if (spec.kind == "door") {
         const double w = spec.width, h = spec.door_height;
         pl.add(make_box({0.5 * w, 0, 0.5 * h + 0.01}, {0.5 * w, 0.02, 0.5 * h}, ident, mat, owner));

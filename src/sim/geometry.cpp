@@ -8,41 +8,29 @@ namespace persontrack::sim {
 Frame3 yaw_frame(double yaw) {
     const double c = std::cos(yaw), s = std::sin(yaw);
     Frame3 f;
-    f.ax = {c, s, 0};
-    f.ay = {-s, c, 0};
-    f.az = {0, 0, 1};
-    return f;
-}
-
-Frame3 compose(const Frame3& a, const Frame3& b) {
-    Frame3 f;
-    f.ax = a.to_world(b.ax);
-    f.ay = a.to_world(b.ay);
-    f.az = a.to_world(b.az);
+    f << c, -s, 0, s, c, 0, 0, 0, 1;
     return f;
 }
 
 Frame3 ypr_frame(double yaw, double pitch, double roll) {
-    Frame3 ry, rx;
     const double cp = std::cos(pitch), sp = std::sin(pitch);
-    ry.ax = {cp, 0, -sp};
-    ry.az = {sp, 0, cp};
     const double cr = std::cos(roll), sr = std::sin(roll);
-    rx.ay = {0, cr, sr};
-    rx.az = {0, -sr, cr};
-    return compose(yaw_frame(yaw), compose(ry, rx));
+    Frame3 ry, rx;
+    ry << cp, 0, sp, 0, 1, 0, -sp, 0, cp;
+    rx << 1, 0, 0, 0, cr, -sr, 0, sr, cr;
+    return yaw_frame(yaw) * (ry * rx);
 }
 
 Frame3 frame_from_z(V3 z_axis, V3 x_hint) {
-    Frame3 f;
-    f.az = normalized(z_axis);
-    V3 x = x_hint - f.az * dot(x_hint, f.az);
-    if (norm(x) < 1e-9) {
-        x = std::abs(f.az.x) < 0.9 ? V3{1, 0, 0} : V3{0, 1, 0};
-        x = x - f.az * dot(x, f.az);
+    const V3 z = normalized(z_axis);
+    V3 x = x_hint - z * x_hint.dot(z);
+    if (x.norm() < 1e-9) {
+        x = std::abs(z.x()) < 0.9 ? V3::UnitX() : V3::UnitY();
+        x = x - z * x.dot(z);
     }
-    f.ax = normalized(x);
-    f.ay = cross(f.az, f.ax);
+    x = normalized(x);
+    Frame3 f;
+    f << x, z.cross(x), z;
     return f;
 }
 
@@ -50,15 +38,15 @@ void bounding_sphere(const Primitive& p, V3& centre, double& radius) {
     switch (p.kind) {
         case PrimKind::Box:
             centre = p.c;
-            radius = norm(p.half);
+            radius = p.half.norm();
             return;
         case PrimKind::Ellipsoid:
             centre = p.c;
-            radius = std::max({p.half.x, p.half.y, p.half.z});
+            radius = p.half.maxCoeff();
             return;
         case PrimKind::Capsule:
             centre = (p.c + p.b) * 0.5;
-            radius = norm(p.b - p.c) * 0.5 + p.radius;
+            radius = (p.b - p.c).norm() * 0.5 + p.radius;
             return;
         case PrimKind::Cylinder:
             centre = p.c + V3{0, 0, p.height * 0.5};
@@ -71,35 +59,26 @@ void bounding_box(const Primitive& p, V3& lo, V3& hi) {
     V3 e;
     switch (p.kind) {
         case PrimKind::Box:
-            e = {std::abs(p.f.ax.x) * p.half.x + std::abs(p.f.ay.x) * p.half.y +
-                     std::abs(p.f.az.x) * p.half.z,
-                 std::abs(p.f.ax.y) * p.half.x + std::abs(p.f.ay.y) * p.half.y +
-                     std::abs(p.f.az.y) * p.half.z,
-                 std::abs(p.f.ax.z) * p.half.x + std::abs(p.f.ay.z) * p.half.y +
-                     std::abs(p.f.az.z) * p.half.z};
+            e = p.f.cwiseAbs() * p.half;
             lo = p.c - e;
             hi = p.c + e;
             return;
         case PrimKind::Ellipsoid: {
-            auto ext = [&](double a, double b, double c) {
-                return std::sqrt(a * a * p.half.x * p.half.x + b * b * p.half.y * p.half.y +
-                                 c * c * p.half.z * p.half.z);
-            };
-            e = {ext(p.f.ax.x, p.f.ay.x, p.f.az.x), ext(p.f.ax.y, p.f.ay.y, p.f.az.y),
-                 ext(p.f.ax.z, p.f.ay.z, p.f.az.z)};
+            // Each world axis: the norm of the row of R scaled by the radii.
+            e = (p.f * p.half.asDiagonal()).rowwise().norm();
             lo = p.c - e;
             hi = p.c + e;
             return;
         }
         case PrimKind::Capsule: {
             const V3 r{p.radius, p.radius, p.radius};
-            lo = V3{std::min(p.c.x, p.b.x), std::min(p.c.y, p.b.y), std::min(p.c.z, p.b.z)} - r;
-            hi = V3{std::max(p.c.x, p.b.x), std::max(p.c.y, p.b.y), std::max(p.c.z, p.b.z)} + r;
+            lo = p.c.cwiseMin(p.b) - r;
+            hi = p.c.cwiseMax(p.b) + r;
             return;
         }
         case PrimKind::Cylinder:
-            lo = {p.c.x - p.radius, p.c.y - p.radius, p.c.z};
-            hi = {p.c.x + p.radius, p.c.y + p.radius, p.c.z + p.height};
+            lo = p.c - V3{p.radius, p.radius, 0};
+            hi = p.c + V3{p.radius, p.radius, p.height};
             return;
     }
 }
@@ -107,9 +86,8 @@ void bounding_box(const Primitive& p, V3& lo, V3& hi) {
 namespace {
 
 bool hit_box(const Primitive& p, V3 o, V3 d, double t_min, double t_max, double& t, V3& n) {
-    const V3 lo = p.f.to_local(o - p.c), ld = p.f.to_local(d);
-    const double oc[3] = {lo.x, lo.y, lo.z}, dc[3] = {ld.x, ld.y, ld.z};
-    const double h[3] = {p.half.x, p.half.y, p.half.z};
+    const V3 oc = p.f.transpose() * (o - p.c), dc = p.f.transpose() * d;
+    const V3& h = p.half;
     double t_near = -1e30, t_far = 1e30;
     int axis = 0;
     double sign = 1;
@@ -135,30 +113,27 @@ bool hit_box(const Primitive& p, V3 o, V3 d, double t_min, double t_max, double&
     }
     if (t_near <= t_min || t_near >= t_max) return false;
     t = t_near;
-    const V3 axes[3] = {p.f.ax, p.f.ay, p.f.az};
-    n = axes[axis] * sign;
+    n = p.f.col(axis) * sign;
     return true;
 }
 
 bool hit_ellipsoid(const Primitive& p, V3 o, V3 d, double t_min, double t_max, double& t, V3& n) {
-    const V3 lo = p.f.to_local(o - p.c), ld = p.f.to_local(d);
-    const V3 so{lo.x / p.half.x, lo.y / p.half.y, lo.z / p.half.z};
-    const V3 sd{ld.x / p.half.x, ld.y / p.half.y, ld.z / p.half.z};
-    const double a = dot(sd, sd), b = dot(so, sd), c = dot(so, so) - 1.0;
+    const V3 lo = p.f.transpose() * (o - p.c), ld = p.f.transpose() * d;
+    const V3 so = lo.cwiseQuotient(p.half), sd = ld.cwiseQuotient(p.half);
+    const double a = sd.dot(sd), b = so.dot(sd), c = so.dot(so) - 1.0;
     const double disc = b * b - a * c;
     if (disc < 0) return false;
     const double tt = (-b - std::sqrt(disc)) / a;
     if (tt <= t_min || tt >= t_max) return false;
     t = tt;
     const V3 q = lo + ld * tt;
-    n = normalized(p.f.to_world(
-        {q.x / (p.half.x * p.half.x), q.y / (p.half.y * p.half.y), q.z / (p.half.z * p.half.z)}));
+    n = normalized(p.f * q.cwiseQuotient(p.half.cwiseProduct(p.half)));
     return true;
 }
 
 bool hit_sphere(V3 centre, double r, V3 o, V3 d, double& t) {
     const V3 oc = o - centre;
-    const double b = dot(oc, d), c = dot(oc, oc) - r * r;
+    const double b = oc.dot(d), c = oc.dot(oc) - r * r;
     const double h = b * b - c;
     if (h < 0) return false;
     t = -b - std::sqrt(h);
@@ -167,8 +142,8 @@ bool hit_sphere(V3 centre, double r, V3 o, V3 d, double& t) {
 
 bool hit_capsule(const Primitive& p, V3 o, V3 d, double t_min, double t_max, double& t, V3& n) {
     const V3 ba = p.b - p.c, oa = o - p.c;
-    const double baba = dot(ba, ba), bard = dot(ba, d), baoa = dot(ba, oa);
-    const double rdoa = dot(d, oa), oaoa = dot(oa, oa), r2 = p.radius * p.radius;
+    const double baba = ba.dot(ba), bard = ba.dot(d), baoa = ba.dot(oa);
+    const double rdoa = d.dot(oa), oaoa = oa.dot(oa), r2 = p.radius * p.radius;
     double tt = -1;
     bool found = false;
     const double a = baba - bard * bard;
@@ -191,7 +166,7 @@ bool hit_capsule(const Primitive& p, V3 o, V3 d, double t_min, double t_max, dou
     if (tt <= t_min || tt >= t_max) return false;
     t = tt;
     const V3 q = o + d * tt;
-    const double s = baba > 0 ? std::clamp(dot(q - p.c, ba) / baba, 0.0, 1.0) : 0.0;
+    const double s = baba > 0 ? std::clamp((q - p.c).dot(ba) / baba, 0.0, 1.0) : 0.0;
     n = normalized(q - (p.c + ba * s));
     return true;
 }
@@ -199,26 +174,26 @@ bool hit_capsule(const Primitive& p, V3 o, V3 d, double t_min, double t_max, dou
 bool hit_cylinder(const Primitive& p, V3 o, V3 d, double t_min, double t_max, double& t, V3& n) {
     double best = t_max;
     bool found = false;
-    const double ox = o.x - p.c.x, oy = o.y - p.c.y;
-    const double a = d.x * d.x + d.y * d.y;
+    const double ox = o.x() - p.c.x(), oy = o.y() - p.c.y();
+    const double a = d.x() * d.x() + d.y() * d.y();
     if (a > 1e-12) {
-        const double b = ox * d.x + oy * d.y, c = ox * ox + oy * oy - p.radius * p.radius;
+        const double b = ox * d.x() + oy * d.y(), c = ox * ox + oy * oy - p.radius * p.radius;
         const double h = b * b - a * c;
         if (h < 0) return false;
         const double ts = (-b - std::sqrt(h)) / a;
-        const double z = o.z + ts * d.z;
-        if (ts > t_min && ts < best && z >= p.c.z && z <= p.c.z + p.height) {
+        const double z = o.z() + ts * d.z();
+        if (ts > t_min && ts < best && z >= p.c.z() && z <= p.c.z() + p.height) {
             best = ts;
-            n = normalized({ox + ts * d.x, oy + ts * d.y, 0});
+            n = normalized({ox + ts * d.x(), oy + ts * d.y(), 0});
             found = true;
         }
     }
-    if (std::abs(d.z) > 1e-12) {
+    if (std::abs(d.z()) > 1e-12) {
         for (int cap = 0; cap < 2; ++cap) {
-            const double zc = p.c.z + (cap ? p.height : 0.0);
-            const double tc = (zc - o.z) / d.z;
+            const double zc = p.c.z() + (cap ? p.height : 0.0);
+            const double tc = (zc - o.z()) / d.z();
             if (tc <= t_min || tc >= best) continue;
-            const double x = ox + tc * d.x, y = oy + tc * d.y;
+            const double x = ox + tc * d.x(), y = oy + tc * d.y();
             if (x * x + y * y > p.radius * p.radius) continue;
             best = tc;
             n = {0, 0, cap ? 1.0 : -1.0};

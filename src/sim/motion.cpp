@@ -16,8 +16,8 @@ constexpr double kJumpTime = 0.8;     // s per jump
 constexpr double kPlaceReach = 0.45;  // m in front of the pelvis where a prop is put down
 
 double wrap_angle(double a) {
-    while (a > kPi) a -= 2 * kPi;
-    while (a < -kPi) a += 2 * kPi;
+    while (a > kPi<double>) a -= 2 * kPi<double>;
+    while (a < -kPi<double>) a += 2 * kPi<double>;
     return a;
 }
 
@@ -70,11 +70,11 @@ Joints blend(const Joints& a, const Joints& b, double w) {
 
 Joints walk_joints(double height, double speed, double walked, bool carrying) {
     const double step = 0.40 * height * std::clamp(0.55 + 0.45 * speed / 1.3, 0.4, 1.2);
-    const double phase = 2 * kPi * walked / (2 * step);
+    const double phase = 2 * kPi<double> * walked / (2 * step);
     const double amp = 0.42 * step / (0.40 * height);
     Joints j = stand_joints();
     for (int i = 0; i < 2; ++i) {
-        const double p = phase + (i ? kPi : 0.0);
+        const double p = phase + (i ? kPi<double> : 0.0);
         j.hip_flex[i] = amp * std::sin(p);
         j.knee_flex[i] = 0.08 + 0.65 * amp * std::max(0.0, std::cos(p));  // swing leg bends
         j.shoulder_flex[i] = -0.8 * amp * std::sin(p);                    // arms oppose legs
@@ -165,14 +165,14 @@ Joints jump_joints(double u) {  // u: 0..1 through one jump
 
 Joints jacks_joints(double t) {
     const double u = t - std::floor(t);  // one jack per second
-    const double w = 0.5 - 0.5 * std::cos(2 * kPi * u);
+    const double w = 0.5 - 0.5 * std::cos(2 * kPi<double> * u);
     Joints j = stand_joints();
     for (int i = 0; i < 2; ++i) {
         j.shoulder_abd[i] = 0.15 + 2.75 * w;
         j.elbow_flex[i] = 0.1;
         j.hip_abd[i] = 0.3 * w;
     }
-    j.lift = 0.07 * std::abs(std::sin(2 * kPi * u));
+    j.lift = 0.07 * std::abs(std::sin(2 * kPi<double> * u));
     return j;
 }
 
@@ -326,88 +326,119 @@ Timeline build_timeline(const Scenario& sc) {
     return tl;
 }
 
+namespace {
+
+// The segment the script is in at t; the last (the endless stand) once past them all.
+const Segment& segment_at(const std::vector<Segment>& segments, double t) {
+    for (const Segment& s : segments)
+        if (t < s.t1) return s;
+    return segments.back();
+}
+
+// Along the leg from p0 to p1 at the segment's speed, the gait phase from the distance walked.
+void walk_step(const Segment& g, double t, double height, BodyState& st) {
+    const double dt = t - g.t0, u = std::clamp(dt / (g.t1 - g.t0), 0.0, 1.0);
+    st.x = g.p0[0] + (g.p1[0] - g.p0[0]) * u;
+    st.y = g.p0[1] + (g.p1[1] - g.p0[1]) * u;
+    st.joints = walk_joints(height, g.speed, g.s0 + dt * g.speed, g.carrying);
+    st.pose = g.carrying ? "carry" : "walk";
+}
+
+// Heading eased from h0 to h1, the feet shuffling while it turns.
+void turn_step(const Segment& g, double t, BodyState& st) {
+    const double dt = t - g.t0, u = smoothstep(dt / (g.t1 - g.t0));
+    st.heading = g.h0 + (g.h1 - g.h0) * u;
+    st.joints = stand_joints();
+    const double shuffle = 0.12 * std::sin(2 * kPi<double> * 2.0 * dt) * std::sin(kPi<double> * u);
+    st.joints.hip_flex[0] = shuffle;
+    st.joints.hip_flex[1] = -shuffle;
+    if (g.carrying) st.joints = carry_arms(st.joints);
+    st.pose = "turn";
+}
+
+// A stretch, or for "all" each of the five directions in turn over a fifth of the segment.
+Joints stretch_at(const Segment& g, double t) {
+    static const char* kAll[] = {"up", "out", "left", "right", "forward"};
+    std::string dir = g.direction;
+    double t0 = g.t0, t1 = g.t1;
+    if (dir == "all") {
+        const double part = (g.t1 - g.t0) / 5;
+        const int k = std::clamp(int((t - g.t0) / part), 0, 4);
+        dir = kAll[k];
+        t0 = g.t0 + k * part;
+        t1 = t0 + part;
+    }
+    return blend(stand_joints(), stretch_joints(dir), envelope(t, t0, t1, 0.6));
+}
+
+// Bend down and up; the prop changes hands at the bottom. Returns whether it is held now.
+bool pick_step(const Segment& g, double t, BodyState& st) {
+    const double u = std::clamp((t - g.t0) / (g.t1 - g.t0), 0.0, 1.0);
+    const bool carrying = (g.kind == ActionKind::Pick) == (u >= 0.5);
+    st.joints = bend_joints(std::sin(kPi<double> * u), carrying);
+    st.pose = g.kind == ActionKind::Pick ? "pick" : "place";
+    return carrying;
+}
+
+// The poses in place: blended in and out of standing over the segment.
+void pose_step(const Segment& g, double t, BodyState& st) {
+    const double dt = t - g.t0;
+    switch (g.kind) {
+        case ActionKind::Crouch:
+            st.joints = blend(stand_joints(), crouch_joints(), envelope(t, g.t0, g.t1, 0.7));
+            st.pose = "crouch";
+            return;
+        case ActionKind::Sit:
+            st.joints = blend(stand_joints(), sit_joints(), envelope(t, g.t0, g.t1, 1.0));
+            st.pose = "sit";
+            return;
+        case ActionKind::Jump:
+            st.joints = jump_joints(std::fmod(dt, kJumpTime) / kJumpTime);
+            st.pose = "jump";
+            return;
+        case ActionKind::JumpingJacks:
+            st.joints = blend(stand_joints(), jacks_joints(dt), envelope(t, g.t0, g.t1, 0.3));
+            st.pose = "jumping_jacks";
+            return;
+        case ActionKind::Stretch:
+            st.joints = stretch_at(g, t);
+            st.pose = "stretch";
+            return;
+        default:
+            st.joints = g.carrying ? carry_arms(stand_joints()) : stand_joints();
+            st.pose = "stand";
+            return;
+    }
+}
+
+}  // namespace
+
 BodyState person_state(const PersonTimeline& person, double t) {
     BodyState st;
     const PersonSpec& spec = *person.spec;
     if (t < spec.appear || t >= spec.vanish || person.segments.empty()) return st;
-    const Segment* g = &person.segments.back();
-    for (const Segment& s : person.segments)
-        if (t < s.t1) {
-            g = &s;
-            break;
-        }
+    const Segment& g = segment_at(person.segments, t);
     st.present = true;
-    st.x = g->p0[0];
-    st.y = g->p0[1];
-    st.heading = g->h0;
-    const double dt = t - g->t0, dur = g->t1 - g->t0;
-    bool carrying = g->carrying;
-    switch (g->kind) {
-        case ActionKind::Walk: {
-            const double u = std::clamp(dt / dur, 0.0, 1.0);
-            st.x = g->p0[0] + (g->p1[0] - g->p0[0]) * u;
-            st.y = g->p0[1] + (g->p1[1] - g->p0[1]) * u;
-            const double walked = g->s0 + dt * g->speed;
-            st.joints = walk_joints(spec.height, g->speed, walked, carrying);
-            st.pose = carrying ? "carry" : "walk";
+    st.x = g.p0[0];
+    st.y = g.p0[1];
+    st.heading = g.h0;
+    bool carrying = g.carrying;
+    switch (g.kind) {
+        case ActionKind::Walk:
+            walk_step(g, t, spec.height, st);
             break;
-        }
-        case ActionKind::Turn: {
-            const double u = smoothstep(dt / dur);
-            st.heading = g->h0 + (g->h1 - g->h0) * u;
-            st.joints = stand_joints();
-            const double shuffle = 0.12 * std::sin(2 * kPi * 2.0 * dt) * std::sin(kPi * u);
-            st.joints.hip_flex[0] = shuffle;
-            st.joints.hip_flex[1] = -shuffle;
-            if (carrying) st.joints = carry_arms(st.joints);
-            st.pose = "turn";
+        case ActionKind::Turn:
+            turn_step(g, t, st);
             break;
-        }
-        case ActionKind::Crouch:
-            st.joints = blend(stand_joints(), crouch_joints(), envelope(t, g->t0, g->t1, 0.7));
-            st.pose = "crouch";
-            break;
-        case ActionKind::Sit:
-            st.joints = blend(stand_joints(), sit_joints(), envelope(t, g->t0, g->t1, 1.0));
-            st.pose = "sit";
-            break;
-        case ActionKind::Jump:
-            st.joints = jump_joints(std::fmod(dt, kJumpTime) / kJumpTime);
-            st.pose = "jump";
-            break;
-        case ActionKind::JumpingJacks:
-            st.joints = blend(stand_joints(), jacks_joints(dt), envelope(t, g->t0, g->t1, 0.3));
-            st.pose = "jumping_jacks";
-            break;
-        case ActionKind::Stretch: {
-            static const char* kAll[] = {"up", "out", "left", "right", "forward"};
-            std::string dir = g->direction;
-            double t0 = g->t0, t1 = g->t1;
-            if (dir == "all") {
-                const double part = dur / 5;
-                const int k = std::clamp(int(dt / part), 0, 4);
-                dir = kAll[k];
-                t0 = g->t0 + k * part;
-                t1 = t0 + part;
-            }
-            st.joints = blend(stand_joints(), stretch_joints(dir), envelope(t, t0, t1, 0.6));
-            st.pose = "stretch";
-            break;
-        }
         case ActionKind::Pick:
-        case ActionKind::Place: {
-            const double u = std::clamp(dt / dur, 0.0, 1.0);
-            carrying = (g->kind == ActionKind::Pick) == (u >= 0.5);
-            st.joints = bend_joints(std::sin(kPi * u), carrying);
-            st.pose = g->kind == ActionKind::Pick ? "pick" : "place";
+        case ActionKind::Place:
+            carrying = pick_step(g, t, st);
             break;
-        }
         default:
-            st.joints = carrying ? carry_arms(stand_joints()) : stand_joints();
-            st.pose = "stand";
+            pose_step(g, t, st);
             break;
     }
-    if (carrying) st.carrying = g->prop;  // resolved against prop events by the caller
+    if (carrying) st.carrying = g.prop;  // resolved against prop events by the caller
     return st;
 }
 
@@ -430,7 +461,7 @@ MoverState mover_state(const MoverSpec& m, double t) {
         s.y = m.hinge[1];
         double w = 0;
         if (t >= m.start_time) {
-            w = 0.5 - 0.5 * std::cos(2 * kPi * (t - m.start_time) / m.period);
+            w = 0.5 - 0.5 * std::cos(2 * kPi<double> * (t - m.start_time) / m.period);
             s.moving = true;
         }
         s.heading = deg2rad(m.closed_deg + (m.open_deg - m.closed_deg) * w);

@@ -105,7 +105,12 @@ ouster::SensorInfo make_sensor_info(const SensorSpec& spec, const std::string& b
 
 std::string metadata_json(const ouster::SensorInfo& info) {
     nlohmann::ordered_json j;
-    auto mat = [](const ouster::Mat4& m) { return std::vector<double>(m.begin(), m.end()); };
+    auto mat = [](const ouster::Mat4& m) {  // row-major, as the sensor writes it
+        std::vector<double> v;
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) v.push_back(m(r, c));
+        return v;
+    };
     j["beam_altitude_angles"] = info.beam_altitude_angles;
     j["beam_azimuth_angles"] = info.beam_azimuth_angles;
     j["build_rev"] = info.fw_rev;

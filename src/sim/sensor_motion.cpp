@@ -28,7 +28,7 @@ Angles angles_at(const SensorSpec& s, double t) {
     const SensorVibration& v = s.motion.vibration;
     if (v.amplitude_deg > 0 && t >= v.from && t < v.to) {
         // Pitch and yaw in quadrature: the beam axis circles, as on a wobbling pole.
-        const double ph = 2 * kPi * v.frequency_hz * (t - v.from);
+        const double ph = 2 * kPi<double> * v.frequency_hz * (t - v.from);
         a.pitch += v.amplitude_deg * std::sin(ph);
         a.yaw += v.amplitude_deg * (1 - std::cos(ph));
     }
@@ -46,11 +46,14 @@ V3 sensor_gyro_dps(const SensorSpec& s, double t) {
     // Body rate from two nearby poses: R(t)^T R(t + dt) ~ I + [w]x dt.
     constexpr double dt = 1e-5;
     const Frame3 a = sensor_pose(s, t), b = sensor_pose(s, t + dt);
-    const V3 bx = a.to_local(b.ax), by = a.to_local(b.ay), bz = a.to_local(b.az);
-    const double k = 180.0 / kPi / dt;
-    return {0.5 * (by.z - bz.y) * k, 0.5 * (bz.x - bx.z) * k, 0.5 * (bx.y - by.x) * k};
+    const Frame3 d = a.transpose() * b;
+    const double k = 180.0 / kPi<double> / dt;
+    return {0.5 * (d(2, 1) - d(1, 2)) * k, 0.5 * (d(0, 2) - d(2, 0)) * k,
+            0.5 * (d(1, 0) - d(0, 1)) * k};
 }
 
-V3 sensor_accel_g(const SensorSpec& s, double t) { return sensor_pose(s, t).to_local({0, 0, 1}); }
+V3 sensor_accel_g(const SensorSpec& s, double t) {
+    return sensor_pose(s, t).transpose() * V3::UnitZ();
+}
 
 }  // namespace persontrack::sim

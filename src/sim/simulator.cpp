@@ -29,10 +29,11 @@ constexpr uint64_t kImuPeriodNs = 10000000;  // 100 Hz
 constexpr uint64_t kLatencyNs = 60000;       // sensor -> capture host
 constexpr double kSignalScale = 12000.0;     // photons for albedo 1 at 1 m, normal incidence
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kTwoPi = 2 * kPi<double>;
 
 // A set of solids with one bounding sphere: an object, a person, a mover.
 struct Group {
-    V3 centre;
+    V3 centre = V3::Zero();
     double radius = 0;
     uint32_t begin = 0, end = 0;  // into the primitive list
 };
@@ -42,7 +43,7 @@ struct Bins {  // CSR lists of group indices per azimuth bin, plus groups around
 };
 
 int bin_of(double azimuth) {
-    const int b = int(std::floor((azimuth + kPi) / (2 * kPi) * kBins));
+    const int b = int(std::floor((azimuth + kPi<double>) / kTwoPi * kBins));
     return ((b % kBins) + kBins) % kBins;
 }
 
@@ -56,9 +57,9 @@ struct Simulator::State {
     Timeline tl;
     int w = 0, h = 0, frames = 0;
     uint64_t period_ns = 0, start_ns = 0;
-    Frame3 mount;  // sensor -> room as mounted
-    Frame3 pose;   // sensor -> room this frame (the mount unless the sensor moves)
-    V3 pose_t;
+    Frame3 mount = Frame3::Identity();  // sensor -> room as mounted
+    Frame3 pose = Frame3::Identity();   // sensor -> room this frame (the mount unless it moves)
+    V3 pose_t = V3::Zero();
     double yaw_now = 0;              // rad, the sensor's heading in the room, for truth headings
     std::vector<V3> ray_o, ray_d;    // room frame
     std::vector<V3> ray_os, ray_ds;  // sensor frame (for hit points)
@@ -100,7 +101,7 @@ struct Simulator::State {
     void shade_pixel(size_t i, Rng& rng, SimFrame& out);
     void fill_columns(uint64_t frame_ns, uint16_t frame_id, ouster::LidarScan& scan) const;
     void count_points(FrameTruth& truth) const;
-    V3 to_sensor(V3 p) const { return pose.to_local(p - pose_t); }
+    V3 to_sensor(const V3& p) const { return pose.transpose() * (p - pose_t); }
     double scan_time(double t_frame, double x, double y) const;
     bool cast(size_t i, double& t, int& material, uint32_t& owner, V3& n) const;
     double room_exit(V3 o, V3 d, int& material, V3& n) const;
@@ -112,15 +113,15 @@ void Simulator::State::build_bins(const std::vector<Group>& groups, Bins& bins) 
     bins.always.clear();
     std::vector<std::pair<int, int>> span(groups.size(), {0, -1});  // empty: always list
     for (size_t g = 0; g < groups.size(); ++g) {
-        const double dx = groups[g].centre.x - pose_t.x, dy = groups[g].centre.y - pose_t.y;
+        const double dx = groups[g].centre.x() - pose_t.x(), dy = groups[g].centre.y() - pose_t.y();
         const double dist = std::hypot(dx, dy), r = groups[g].radius + kCullMargin;
         if (dist <= r) {
             bins.always.push_back(uint32_t(g));
             continue;
         }
         const double az = std::atan2(dy, dx), half = std::asin(r / dist);
-        int b0 = int(std::floor((az - half + kPi) / (2 * kPi) * kBins));
-        int b1 = int(std::floor((az + half + kPi) / (2 * kPi) * kBins));
+        int b0 = int(std::floor((az - half + kPi<double>) / kTwoPi * kBins));
+        int b1 = int(std::floor((az + half + kPi<double>) / kTwoPi * kBins));
         span[g] = {b0, b1};
         for (int b = b0; b <= b1; ++b) bins.start[size_t(((b % kBins) + kBins) % kBins) + 1]++;
     }
@@ -176,7 +177,7 @@ void Simulator::State::setup() {
             std::abs(info.beam_azimuth_angles[size_t(r0)]))
             r0 = r;
     const V3 d0 = ray_ds[size_t(r0) * w];
-    col0_azimuth = std::atan2(d0.y, d0.x) - deg2rad(-info.beam_azimuth_angles[size_t(r0)]);
+    col0_azimuth = std::atan2(d0.y(), d0.x()) - deg2rad(-info.beam_azimuth_angles[size_t(r0)]);
 
     mat_wall = mat(sc.room.wall_material);
     mat_floor = mat(sc.room.floor_material);
@@ -236,12 +237,12 @@ void Simulator::State::cast_ouster(int index, SimFrame& out) {
             continue;
         cast_img.t[i] = float(t);
         cast_img.material[i] = int16_t(material);
-        cast_img.cosi[i] = float(std::clamp(-dot(nrm, ray_d[i]), 0.05, 1.0));
+        cast_img.cosi[i] = float(std::clamp(-nrm.dot(ray_d[i]), 0.05, 1.0));
         out.owner[i] = owner;
         const V3 q = ray_os[i] + ray_ds[i] * t;
-        out.hit_xyz[3 * i] = float(q.x);
-        out.hit_xyz[3 * i + 1] = float(q.y);
-        out.hit_xyz[3 * i + 2] = float(q.z);
+        out.hit_xyz[3 * i] = float(q.x());
+        out.hit_xyz[3 * i + 1] = float(q.y());
+        out.hit_xyz[3 * i + 2] = float(q.z());
     }
     ouster_response(cast_img, sc.materials, *family, mix_seed(opt.seed, uint64_t(index), 4),
                     max_range_mm, out.scan);
@@ -260,22 +261,22 @@ void Simulator::State::cast_ouster(int index, SimFrame& out) {
 void Simulator::State::imu_datagrams(int index, std::vector<io::UdpDatagram>& out) const {
     const uint64_t t0 = start_ns + uint64_t(index) * period_ns, t1 = t0 + period_ns;
     const bool moves = sc.sensor.motion.any();
-    const V3 rest = mount.to_local({0, 0, 1});  // accelerometer reads +1 g up at rest
+    const V3 rest = mount.transpose() * V3::UnitZ();  // accelerometer reads +1 g up at rest
     for (uint64_t t = (t0 + kImuPeriodNs - 1) / kImuPeriodNs * kImuPeriodNs; t < t1;
          t += kImuPeriodNs) {
         const double ts = double(t - start_ns) * 1e-9;  // scenario time
         const V3 g = moves ? sensor_accel_g(sc.sensor, ts) : rest;
-        const V3 rate = moves ? sensor_gyro_dps(sc.sensor, ts) : V3{};
+        const V3 rate = moves ? sensor_gyro_dps(sc.sensor, ts) : V3::Zero();
         Rng rng(mix_seed(opt.seed, t / kImuPeriodNs, 2));
         ouster::ImuSample smp;
         smp.sys_timestamp_ns = t + 20000;
         smp.accel_timestamp_ns = t;
         smp.gyro_timestamp_ns = t;
         const double an = sc.sensor.accel_noise_g, gn = sc.sensor.gyro_noise_dps;
-        smp.accel_g[0] = float(g.x + an * rng.normal());
-        smp.accel_g[1] = float(g.y + an * rng.normal());
-        smp.accel_g[2] = float(g.z + an * rng.normal());
-        const double rates[3] = {rate.x, rate.y, rate.z};
+        smp.accel_g[0] = float(g.x() + an * rng.normal());
+        smp.accel_g[1] = float(g.y() + an * rng.normal());
+        smp.accel_g[2] = float(g.z() + an * rng.normal());
+        const double rates[3] = {rate.x(), rate.y(), rate.z()};
         for (int k = 0; k < 3; ++k) {  // a still sensor's reading is the noise alone (bit for bit)
             const double noise = gn * rng.normal();
             smp.gyro_dps[k] = float(moves ? rates[k] + noise : noise);
@@ -293,15 +294,15 @@ void Simulator::State::imu_datagrams(int index, std::vector<io::UdpDatagram>& ou
 }
 
 void Simulator::State::aim_ray(size_t i, const Frame3& r) {
-    ray_o[i] = pose_t + r.to_world(ray_os[i]);
-    ray_d[i] = normalized(r.to_world(ray_ds[i]));
-    ray_bin[i] = uint16_t(bin_of(std::atan2(ray_d[i].y, ray_d[i].x)));
+    ray_o[i] = pose_t + r * ray_os[i];
+    ray_d[i] = normalized(r * ray_ds[i]);
+    ray_bin[i] = uint16_t(bin_of(std::atan2(ray_d[i].y(), ray_d[i].x())));
 }
 
 // A moving sensor: each column's rays leave with the pose at that column's firing time.
 void Simulator::State::follow_sensor(double t_frame) {
     pose = sensor_pose(sc.sensor, t_frame);
-    yaw_now = std::atan2(pose.ax.y, pose.ax.x);
+    yaw_now = std::atan2(pose(1, 0), pose(0, 0));
     const double col_s = 1.0 / (double(w) * info.frames_per_second);
     for (int c = 0; c < w; ++c) {
         const Frame3 r = sensor_pose(sc.sensor, t_frame + c * col_s);
@@ -310,47 +311,47 @@ void Simulator::State::follow_sensor(double t_frame) {
 }
 
 double Simulator::State::scan_time(double t_frame, double x, double y) const {
-    const V3 p = to_sensor({x, y, pose_t.z});
-    double a = col0_azimuth - std::atan2(p.y, p.x);  // the sweep turns clockwise
-    a = std::fmod(a, 2 * kPi);
-    if (a < 0) a += 2 * kPi;
-    return t_frame + a / (2 * kPi) / info.frames_per_second;
+    const V3 p = to_sensor({x, y, pose_t.z()});
+    double a = col0_azimuth - std::atan2(p.y(), p.x());  // the sweep turns clockwise
+    a = std::fmod(a, 2 * kPi<double>);
+    if (a < 0) a += 2 * kPi<double>;
+    return t_frame + a / (2 * kPi<double>) / info.frames_per_second;
 }
 
 double Simulator::State::room_exit(V3 o, V3 d, int& material, V3& n) const {
     const double L = sc.room.size[0], W = sc.room.size[1], Hr = sc.room.height;
-    const double tx = d.x > 1e-12 ? (L - o.x) / d.x : d.x < -1e-12 ? -o.x / d.x : kInf;
-    const double ty = d.y > 1e-12 ? (W - o.y) / d.y : d.y < -1e-12 ? -o.y / d.y : kInf;
-    const double tz = d.z > 1e-12 ? (Hr - o.z) / d.z : d.z < -1e-12 ? -o.z / d.z : kInf;
+    const double tx = d.x() > 1e-12 ? (L - o.x()) / d.x() : d.x() < -1e-12 ? -o.x() / d.x() : kInf;
+    const double ty = d.y() > 1e-12 ? (W - o.y()) / d.y() : d.y() < -1e-12 ? -o.y() / d.y() : kInf;
+    const double tz = d.z() > 1e-12 ? (Hr - o.z()) / d.z() : d.z() < -1e-12 ? -o.z() / d.z() : kInf;
     if (tz <= tx && tz <= ty) {
-        material = d.z > 0 ? mat_ceiling : mat_floor;
-        n = {0, 0, d.z > 0 ? -1.0 : 1.0};
+        material = d.z() > 0 ? mat_ceiling : mat_floor;
+        n = {0, 0, d.z() > 0 ? -1.0 : 1.0};
         return tz;
     }
     const bool xwall = tx < ty;
     const double t = xwall ? tx : ty;
     const V3 q = o + d * t;
     const Wall wall =
-        xwall ? (d.x > 0 ? Wall::East : Wall::West) : (d.y > 0 ? Wall::North : Wall::South);
-    const double along = xwall ? q.y : q.x;
+        xwall ? (d.x() > 0 ? Wall::East : Wall::West) : (d.y() > 0 ? Wall::North : Wall::South);
+    const double along = xwall ? q.y() : q.x();
     for (const Doorway& dw : sc.room.doorways) {
-        if (dw.wall != wall || std::abs(along - dw.at) > 0.5 * dw.width || q.z > dw.height)
+        if (dw.wall != wall || std::abs(along - dw.at) > 0.5 * dw.width || q.z() > dw.height)
             continue;
         // Through the doorway into a corridor: its far wall, floor or ceiling.
         const double D = sc.room.corridor_depth;
-        const double tf = xwall ? (d.x > 0 ? (L + D - o.x) / d.x : (-D - o.x) / d.x)
-                                : (d.y > 0 ? (W + D - o.y) / d.y : (-D - o.y) / d.y);
+        const double tf = xwall ? (d.x() > 0 ? (L + D - o.x()) / d.x() : (-D - o.x()) / d.x())
+                                : (d.y() > 0 ? (W + D - o.y()) / d.y() : (-D - o.y()) / d.y());
         if (tz < tf) {
-            material = d.z > 0 ? mat_ceiling : mat_floor;
-            n = {0, 0, d.z > 0 ? -1.0 : 1.0};
+            material = d.z() > 0 ? mat_ceiling : mat_floor;
+            n = {0, 0, d.z() > 0 ? -1.0 : 1.0};
             return tz;
         }
         material = mat_wall;
-        n = xwall ? V3{d.x > 0 ? -1.0 : 1.0, 0, 0} : V3{0, d.y > 0 ? -1.0 : 1.0, 0};
+        n = xwall ? V3{d.x() > 0 ? -1.0 : 1.0, 0, 0} : V3{0, d.y() > 0 ? -1.0 : 1.0, 0};
         return tf;
     }
     material = mat_wall;
-    n = xwall ? V3{d.x > 0 ? -1.0 : 1.0, 0, 0} : V3{0, d.y > 0 ? -1.0 : 1.0, 0};
+    n = xwall ? V3{d.x() > 0 ? -1.0 : 1.0, 0, 0} : V3{0, d.y() > 0 ? -1.0 : 1.0, 0};
     return t;
 }
 
@@ -361,7 +362,7 @@ bool Simulator::State::cast(size_t i, double& t, int& material, uint32_t& owner,
     const int bin = ray_bin[i];
     auto test_group = [&](const Group& g, const std::vector<Primitive>& prims) {
         const V3 oc = o - g.centre;
-        const double b = dot(oc, d), c = dot(oc, oc) - g.radius * g.radius;
+        const double b = oc.dot(d), c = oc.dot(oc) - g.radius * g.radius;
         const double disc = b * b - c;
         if (disc < 0) return;
         const double sq = std::sqrt(disc);
@@ -424,9 +425,9 @@ ObjectTruth Simulator::State::to_truth(const TruthBox& b, int id, const std::str
     o.id = id;
     o.kind = kind;
     const V3 c = to_sensor(b.centre);
-    o.x = c.x;
-    o.y = c.y;
-    o.z = c.z;
+    o.x = c.x();
+    o.y = c.y();
+    o.z = c.z();
     o.width = b.width;
     o.length = b.length;
     o.height = b.height;
@@ -453,7 +454,7 @@ std::vector<int> Simulator::State::place_props(double t_frame) {
         const uint8_t m = uint8_t(mat(spec.material));
         dyn_prims.push_back(make_box({ps.at[0], ps.at[1], 0.5 * spec.size[2]},
                                      {0.5 * spec.size[0], 0.5 * spec.size[1], 0.5 * spec.size[2]},
-                                     Frame3{}, m, 0));
+                                     Frame3::Identity(), m, 0));
         TruthBox b;
         b.centre = dyn_prims.back().c;
         b.width = spec.size[1];
@@ -525,7 +526,7 @@ void Simulator::State::shade_pixel(size_t i, Rng& rng, SimFrame& out) {
     scan.near_ir[i] = uint16_t(std::clamp(30.0 + 420.0 * ambient + 10.0 * u_nir, 0.0, 65535.0));
     if (!hit || t < ss.min_range_m || t > ss.max_range_m) return;
     if (u_drop < ss.dropout + m.dropout) return;
-    const double cosi = std::clamp(-dot(nrm, ray_d[i]), 0.05, 1.0);
+    const double cosi = std::clamp(-nrm.dot(ray_d[i]), 0.05, 1.0);
     const double r = std::max(t + ss.range_noise_m * noise, 0.001);
     const uint32_t mm = uint32_t(std::min<double>(std::lround(r * 1000.0), max_range_mm));
     if (mm == 0) return;
@@ -542,9 +543,9 @@ void Simulator::State::shade_pixel(size_t i, Rng& rng, SimFrame& out) {
     out.owner[i] = owner;
     if (owner) counts[owner]++;
     const V3 q = ray_os[i] + ray_ds[i] * t;
-    out.hit_xyz[3 * i] = float(q.x);
-    out.hit_xyz[3 * i + 1] = float(q.y);
-    out.hit_xyz[3 * i + 2] = float(q.z);
+    out.hit_xyz[3 * i] = float(q.x());
+    out.hit_xyz[3 * i + 1] = float(q.y());
+    out.hit_xyz[3 * i + 2] = float(q.z());
 }
 
 void Simulator::State::cast_scan(int index, SimFrame& out) {

@@ -62,7 +62,7 @@ TEST_CASE("every sample metadata file parses") {
             CHECK(info.columns_per_frame >= 512);
             CHECK(int(info.beam_altitude_angles.size()) == info.pixels_per_column);
             CHECK(int(info.pixel_shift_by_row.size()) == info.pixels_per_column);
-            CHECK(info.beam_to_lidar_transform[3] > 0);
+            CHECK(info.beam_to_lidar_transform(0, 3) > 0);
             ++files;
         }
     }
@@ -107,7 +107,7 @@ TEST_CASE("FW 1.13 metadata gets the SDK defaults") {
     CHECK(info.pixels_per_column == 64);  // one row per calibrated beam
     CHECK(info.columns_per_frame == 1024);
     CHECK(info.lidar_origin_to_beam_origin_mm == Approx(15.806));  // OS-1
-    CHECK(info.beam_to_lidar_transform[3] == Approx(15.806));
+    CHECK(info.beam_to_lidar_transform(0, 3) == Approx(15.806));
     CHECK(info.pixel_shift_by_row[0] == 18);
     CHECK(info.pixel_shift_by_row[1] == 12);
     CHECK(info.pixel_shift_by_row[2] == 6);
@@ -120,9 +120,9 @@ TEST_CASE("missing optional fields take the SDK defaults") {
     json j = minimal();
     SensorInfo info = parse_metadata(j.dump());
     CHECK(info.lidar_origin_to_beam_origin_mm == Approx(13.762));  // OS-2
-    CHECK(info.lidar_to_sensor_transform[11] == Approx(36.18));
-    CHECK(info.lidar_to_sensor_transform[0] == -1);
-    CHECK(info.imu_to_sensor_transform[3] == Approx(6.253));
+    CHECK(info.lidar_to_sensor_transform(2, 3) == Approx(36.18));
+    CHECK(info.lidar_to_sensor_transform(0, 0) == -1);
+    CHECK(info.imu_to_sensor_transform(0, 3) == Approx(6.253));
     CHECK(info.udp_port_lidar == 7502);
     CHECK(info.udp_port_imu == 7503);
     CHECK(info.column_window == std::array<int, 2>{0, 511});

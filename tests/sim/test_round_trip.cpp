@@ -143,7 +143,7 @@ TEST_CASE("beams leave at the metadata's altitude angles and pixel shifts align 
     for (int r = 0; r < h; ++r) {
         const size_t i = size_t(r) * w + 100;
         if (f.scan.range[i] < 3000) continue;
-        const double zl = xyz[3 * i + 2] - info.lidar_to_sensor_transform[11] / 1000.0;
+        const double zl = xyz[3 * i + 2] - info.lidar_to_sensor_transform(2, 3) / 1000.0;
         const double el = std::atan2(zl, std::hypot(xyz[3 * i], xyz[3 * i + 1])) * 180 / M_PI;
         CHECK(el == Approx(info.beam_altitude_angles[size_t(r)]).margin(0.15));
     }

@@ -50,27 +50,28 @@ TEST_CASE("a turning sensor: the pose, the gyro and gravity follow it", "[sim][s
     s.motion.turns.push_back({1.0, 1.0, 10, 0, 0});
     const auto heading = [&](double t) {
         const auto f = sim::sensor_pose(s, t);
-        return std::atan2(f.ax.y, f.ax.x) * 180 / sim::kPi;
+        return std::atan2(f(1, 0), f(0, 0)) * 180 / kPi<double>;
     };
     CHECK(heading(0.5) == Approx(0).margin(1e-9));
     CHECK(heading(3.0) == Approx(10).margin(1e-6));
     double integral = 0;
-    for (double t = 0; t < 3; t += 0.001) integral += sim::sensor_gyro_dps(s, t).z * 0.001;
+    for (double t = 0; t < 3; t += 0.001) integral += sim::sensor_gyro_dps(s, t).z() * 0.001;
     CHECK(integral == Approx(10).margin(0.05));
-    CHECK(sim::sensor_gyro_dps(s, 1.5).z == Approx(15).margin(0.05));
-    CHECK(sim::sensor_accel_g(s, 1.5).z == Approx(1).margin(1e-9));
+    CHECK(sim::sensor_gyro_dps(s, 1.5).z() == Approx(15).margin(0.05));
+    CHECK(sim::sensor_accel_g(s, 1.5).z() == Approx(1).margin(1e-9));
     s.motion.turns[0] = {1.0, 1.0, 0, 10, 0};
-    CHECK(std::asin(-sim::sensor_accel_g(s, 3.0).x) * 180 / sim::kPi == Approx(10).margin(1e-6));
+    CHECK(std::asin(-sim::sensor_accel_g(s, 3.0).x()) * 180 / kPi<double> ==
+          Approx(10).margin(1e-6));
 }
 
 TEST_CASE("the simulated IMU packets read the bump of sensor-bumped", "[sim][sensor-motion]") {
     // sensor-bumped turns 5 degrees over 0.3 s at 12 s: the frame at 12.1 s carries IMU
     // packets whose gyro z reads about 5 / 0.3 x 1.5 = 25 deg/s at its peak; a frame before it
     // reads only the 0.05 deg/s noise.
-    sim::Simulator s(sim::load_scenario(
-                         (pt_test::source_dir() / "tests" / "scenarios" / "sensor-bumped.yaml")
-                             .string()),
-                     1);
+    sim::Simulator s(
+        sim::load_scenario(
+            (pt_test::source_dir() / "tests" / "scenarios" / "sensor-bumped.yaml").string()),
+        1);
     sim::SimFrame f;
     auto peak_gyro_z = [&](int frame) {
         s.frame(frame, f);

@@ -1,6 +1,7 @@
 // Sensor description parsed from an Ouster metadata JSON (legacy flat or nested).
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <string>
@@ -20,9 +21,7 @@ enum class ImuProfile {
     Other,   // a newer profile (e.g. ACCEL32_GYRO32_NMEA) this build does not decode
 };
 
-using Mat4 = std::array<double, 16>;  // row-major 4x4
-
-constexpr Mat4 identity_mat4() { return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; }
+using Mat4 = Eigen::Matrix4d;  // homogeneous transform; metadata JSON holds it row-major
 
 struct SensorInfo {
     std::string prod_line;  // e.g. "OS-1-32-G"
@@ -43,11 +42,11 @@ struct SensorInfo {
     ImuProfile udp_profile_imu = ImuProfile::Legacy;
 
     // Geometry.
-    std::vector<double> beam_altitude_angles;          // degrees, H entries
-    std::vector<double> beam_azimuth_angles;           // degrees, H entries
-    Mat4 beam_to_lidar_transform = identity_mat4();    // translation in mm
-    Mat4 lidar_to_sensor_transform = identity_mat4();  // translation in mm
-    Mat4 imu_to_sensor_transform = identity_mat4();    // translation in mm
+    std::vector<double> beam_altitude_angles;           // degrees, H entries
+    std::vector<double> beam_azimuth_angles;            // degrees, H entries
+    Mat4 beam_to_lidar_transform = Mat4::Identity();    // translation in mm
+    Mat4 lidar_to_sensor_transform = Mat4::Identity();  // translation in mm
+    Mat4 imu_to_sensor_transform = Mat4::Identity();    // translation in mm
     double lidar_origin_to_beam_origin_mm = 0.0;
 
     // UDP destination ports the sensor sends to (0 when unknown).

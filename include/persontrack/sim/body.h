@@ -11,7 +11,7 @@ namespace persontrack::sim {
 
 // Oriented box in the room frame around what an object occupies (truth).
 struct TruthBox {
-    V3 centre;
+    V3 centre = V3::Zero();
     double width = 0, length = 0, height = 0;  // across, along heading, vertical
     double heading = 0;
 };
