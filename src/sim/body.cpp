@@ -91,6 +91,14 @@ TruthBox add_person(const PersonSpec& spec, const BodyState& st, const MaterialI
     auto at = [&](const V3& l) -> V3 { return pelvis + torso * l; };
     pl.add(make_ellipsoid(at({0, 0, 0.155 * H}), {0.064 * H * B, 0.098 * H * B, 0.165 * H}, torso,
                           shirt, owner));
+    // Safety-vest stripes: two flat bands standing ~1 cm proud of the torso, ~4 cm high where
+    // they show, at chest and waist (real vests give a few retro-reflective pixels each).
+    for (const double z : {0.09 * H, 0.21 * H}) {
+        if (m.stripes < 0) break;
+        const double dz = (z - 0.155 * H) / (0.165 * H), s = 1.06 * std::sqrt(1 - dz * dz);
+        pl.add(make_ellipsoid(at({0, 0, z}), {0.064 * H * B * s, 0.098 * H * B * s, 0.03 * H},
+                              torso, uint8_t(m.stripes), owner));
+    }
     const V3 sh[2] = {at({0, sh_hw * 0.82, torso_len - 0.025 * H}),
                       at({0, -sh_hw * 0.82, torso_len - 0.025 * H})};
     pl.add(make_capsule(sh[0], sh[1], 0.035 * H * B, shirt, owner));

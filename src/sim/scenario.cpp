@@ -318,7 +318,7 @@ Action parse_action(const Ctx& cx, const YAML::Node& n) {
 PersonSpec parse_person(const Ctx& cx, const YAML::Node& n) {
     cx.only(n, "persons[]",
             {"id", "height", "build", "start", "heading", "appear", "vanish", "shirt", "trousers",
-             "skin", "hair", "script"});
+             "skin", "hair", "stripes", "script"});
     PersonSpec p;
     if (n["id"]) p.id = int(cx.num(n["id"], "person.id"));
     cx.opt(n, "height", p.height, "person.");
@@ -332,6 +332,7 @@ PersonSpec parse_person(const Ctx& cx, const YAML::Node& n) {
     cx.opt(n, "trousers", p.trousers, "person.");
     cx.opt(n, "skin", p.skin, "person.");
     cx.opt(n, "hair", p.hair, "person.");
+    cx.opt(n, "stripes", p.stripes, "person.");
     if (p.id < 1 || p.id > 100) cx.fail(n["id"], "person.id", "1..100 (movers use 101+)");
     if (p.height < 1.0 || p.height > 2.3) cx.fail(n["height"], "person.height", "1.0..2.3 m");
     if (p.build < 0.5 || p.build > 2.0) cx.fail(n["build"], "person.build", "0.5..2.0");
@@ -445,6 +446,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
         const PersonSpec& p = s.persons.back();
         for (const auto& m : {p.shirt, p.trousers, p.skin, p.hair})
             check_material(cx, s, n, "person.material", m);
+        if (!p.stripes.empty()) check_material(cx, s, n, "person.stripes", p.stripes);
         for (const auto& q : s.persons)
             if (&q != &p && q.id == p.id) cx.fail(n["id"], "person.id", "duplicate id");
     }

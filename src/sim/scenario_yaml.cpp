@@ -173,6 +173,7 @@ void write_persons(std::ostream& o, const std::vector<PersonSpec>& ps) {
         if (p.vanish < 1e8) o << "    vanish: " << num(p.vanish) << "\n";
         o << "    shirt: " << p.shirt << "\n    trousers: " << p.trousers
           << "\n    skin: " << p.skin << "\n    hair: " << p.hair << "\n";
+        if (!p.stripes.empty()) o << "    stripes: " << p.stripes << "\n";
         if (p.script.empty()) continue;
         o << "    script:\n";
         for (const Action& a : p.script) write_action(o, a);

@@ -481,8 +481,9 @@ void Simulator::State::place_persons(double t_frame, const std::vector<int>& pro
                 held_mat = mat(held->material);
             }
         if (!held) st.pose = st.pose == "carry" ? "walk" : st.pose;
-        MaterialIds ids{mat(spec.shirt), mat(spec.trousers), mat(spec.skin), mat(spec.hair),
-                        mat_shoes};
+        MaterialIds ids{mat(spec.shirt), mat(spec.trousers),
+                        mat(spec.skin),  mat(spec.hair),
+                        mat_shoes,       spec.stripes.empty() ? -1 : mat(spec.stripes)};
         const uint32_t begin = uint32_t(dyn_prims.size());
         const TruthBox b = add_person(spec, st, ids, held, held_mat, uint32_t(spec.id), dyn_prims);
         close_group(begin, b);

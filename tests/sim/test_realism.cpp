@@ -12,6 +12,7 @@
 #include "persontrack/io/pcap_scans.h"
 #include "persontrack/ouster/metadata.h"
 #include "persontrack/sim/simulator.h"
+#include "sim/sim_support.h"
 #include "support/paths.h"
 
 using namespace persontrack;
@@ -166,4 +167,23 @@ TEST_CASE("realism: the ouster model is deterministic per seed", "[realism]") {
     CHECK(fa.scan.near_ir == fb.scan.near_ir);
     CHECK(fa.owner == fb.owner);
     CHECK(fa.scan.range != fc.scan.range);
+}
+
+TEST_CASE("realism: a safety vest's stripes give retro-reflective pixels on the person",
+          "[realism]") {
+    // One person 4 m ahead, with and without retro_tape stripes; the ouster model.
+    const std::string yaml = pt_test::one_person_yaml(", model: ouster");
+    auto striped = yaml;
+    striped.replace(striped.find("heading: 180}"), 13, "heading: 180, stripes: retro_tape}");
+    auto retro_on_person = [](const std::string& text) {
+        sim::Simulator s(sim::parse_scenario(text), 1);
+        sim::SimFrame f;
+        s.frame(0, f);
+        int n = 0;
+        for (size_t i = 0; i < f.owner.size(); ++i)
+            n += f.owner[i] == 1 && f.scan.reflectivity[i] > 100;
+        return n;
+    };
+    CHECK(retro_on_person(yaml) == 0);
+    CHECK(retro_on_person(striped) >= 2);
 }

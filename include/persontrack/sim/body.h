@@ -18,6 +18,7 @@ struct TruthBox {
 
 struct MaterialIds {  // indices of a person's materials in the scenario table
     int shirt = 0, trousers = 0, skin = 0, hair = 0, shoes = 0;
+    int stripes = -1;  // safety-vest bands round the torso, -1 none
 };
 
 // Appends the solids of a person (legs, torso, arms, head; a held prop) to out and returns the

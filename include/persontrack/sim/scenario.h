@@ -128,6 +128,7 @@ struct PersonSpec {
     double appear = 0;    // seconds; absent before
     double vanish = 1e9;  // absent after
     std::string shirt = "cotton_dark", trousers = "denim", skin = "skin", hair = "hair";
+    std::string stripes;  // material of two bands round the torso (a safety vest), "" none
     std::vector<Action> script;
 };
 
