@@ -171,6 +171,16 @@ if(PERSONTRACK_TESTS)
                          WORKING_DIRECTORY "${CMAKE_BINARY_DIR}"
                          PROPERTIES SKIP_REGULAR_EXPRESSION "PT_TEST_SKIPPED: ")
   endforeach()
+  # Functions fit on a screen: none in src/ over 80 lines (tools/check-function-size), and the
+  # checker itself finds a long function in made-up code.
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME "code: no function over 80 lines"
+             COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/tools/check-function-size
+                     --root ${CMAKE_SOURCE_DIR})
+    add_test(NAME "code: check-function-size self-test"
+             COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/tools/check-function-size --self-test)
+  endif()
   # test_ouster reads `persontrack dump --format pcd` back with PCL's own reader (by file, as the
   # baseline links PCL: the imported targets drag VTK in).
   if(TARGET test_ouster)

@@ -12,76 +12,63 @@
 
 namespace pd = persontrack::daemon;
 
-int main(int argc, char** argv) {
-    CLI::App app{"persontrackd: Ouster lidar person tracking daemon; streams tracks as JSON lines"};
-    app.set_version_flag("--version", PERSONTRACK_VERSION);
+namespace {
+
+struct Args {
     std::string config_path, replay, rate = "1";
     std::vector<std::string> sets;
     bool check = false, loop = false, settings = false, settings_yaml = false;
-    app.add_option("-c,--config", config_path, "YAML config (see config/persontrack.yaml)");
-    app.add_flag("--check-config", check,
+};
+
+void add_options(CLI::App& app, Args& a) {
+    app.set_version_flag("--version", PERSONTRACK_VERSION);
+    app.add_option("-c,--config", a.config_path, "YAML config (see config/persontrack.yaml)");
+    app.add_flag("--check-config", a.check,
                  "validate the config and load the metadata file (or --replay's X.json) as the "
                  "start would, then exit (0 ok, 78 config, 65 bad metadata, 66 missing)");
-    app.add_option("--set", sets, "override one key: key.path=value (repeatable)");
-    app.add_option("--replay", replay, "feed FILE.pcap through the daemon instead of UDP sockets");
-    app.add_option("--rate", rate, "replay speed: a factor of capture time, or max")
+    app.add_option("--set", a.sets, "override one key: key.path=value (repeatable)");
+    app.add_option("--replay", a.replay,
+                   "feed FILE.pcap through the daemon instead of UDP sockets");
+    app.add_option("--rate", a.rate, "replay speed: a factor of capture time, or max")
         ->capture_default_str();
-    app.add_flag("--loop", loop, "replay the capture over and over");
-    app.add_flag("--settings", settings,
+    app.add_flag("--loop", a.loop, "replay the capture over and over");
+    app.add_flag("--settings", a.settings,
                  "list every pipeline.* key: default, paper preset's value, range, unit, meaning");
     app.add_flag(
-        "--settings-yaml", settings_yaml,
+        "--settings-yaml", a.settings_yaml,
         "print the pipeline reference of config/persontrack.yaml (tools/gen-config-pipeline)");
     app.footer("Every pipeline setting, its default and meaning: persontrackd --settings");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        const int rc = app.exit(e);
-        return rc == 0 ? 0 : persontrack::kExitUsage;
-    }
-    if (settings || settings_yaml) {
-        std::cout << (settings ? pd::pipeline_settings_help() : pd::pipeline_settings_yaml());
-        return 0;
-    }
+}
 
-    pd::DaemonOptions options;
-    options.config_path = config_path;
-    options.replay_path = replay;
-    options.replay_loop = loop;
+// --rate: a factor > 0, or max (0: as fast as possible); false for anything else.
+bool parse_rate(const std::string& rate, double& out) {
     if (rate == "max") {
-        options.replay_rate = 0;
-    } else {
-        try {
-            size_t used = 0;
-            options.replay_rate = std::stod(rate, &used);
-            if (used != rate.size() || options.replay_rate <= 0) throw std::invalid_argument(rate);
-        } catch (const std::exception&) {
-            std::cerr << "persontrackd: --rate " << rate << ": expected a number > 0 or max\n";
-            return persontrack::kExitUsage;
-        }
+        out = 0;
+        return true;
     }
-
-    pd::DaemonConfig config;
     try {
-        for (const auto& s : sets) options.overrides.push_back(pd::parse_override(s));
-        config = pd::load_config(config_path, options.overrides);
-        if (replay.empty()) pd::check_environment(config);
-    } catch (const pd::ConfigError& e) {
-        std::cerr << "persontrackd: " << e.what() << "\n";
-        return persontrack::kExitConfig;
+        size_t used = 0;
+        out = std::stod(rate, &used);
+        return used == rate.size() && out > 0;
+    } catch (const std::exception&) {
+        return false;
     }
-    if (check) {  // the metadata too, with the message and exit code start-up would give
-        try {
-            const std::string meta = pd::check_metadata(config, replay);
-            std::cout << (config_path.empty() ? "<defaults>" : config_path) << ": ok (" << meta
-                      << ")\n";
-        } catch (const pd::DaemonError& e) {
-            std::cerr << "persontrackd: " << e.what() << "\n";
-            return e.exit_code;
-        }
-        return persontrack::kExitOk;
-    }
+}
 
+// --check-config: the metadata too, with the message and exit code start-up would give.
+int check_config(const pd::DaemonConfig& config, const Args& a) {
+    try {
+        const std::string meta = pd::check_metadata(config, a.replay);
+        std::cout << (a.config_path.empty() ? "<defaults>" : a.config_path) << ": ok (" << meta
+                  << ")\n";
+    } catch (const pd::DaemonError& e) {
+        std::cerr << "persontrackd: " << e.what() << "\n";
+        return e.exit_code;
+    }
+    return persontrack::kExitOk;
+}
+
+int run_daemon(const pd::DaemonConfig& config, const pd::DaemonOptions& options) {
     pd::setup_logging(config.log.level, pd::started_by_journald());
     try {
         pd::Daemon daemon(config, options);
@@ -93,4 +80,40 @@ int main(int argc, char** argv) {
         spdlog::critical("{}", e.what());
         return persontrack::kExitSoftware;
     }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"persontrackd: Ouster lidar person tracking daemon; streams tracks as JSON lines"};
+    Args a;
+    add_options(app, a);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int rc = app.exit(e);
+        return rc == 0 ? 0 : persontrack::kExitUsage;
+    }
+    if (a.settings || a.settings_yaml) {
+        std::cout << (a.settings ? pd::pipeline_settings_help() : pd::pipeline_settings_yaml());
+        return 0;
+    }
+    pd::DaemonOptions options;
+    options.config_path = a.config_path;
+    options.replay_path = a.replay;
+    options.replay_loop = a.loop;
+    if (!parse_rate(a.rate, options.replay_rate)) {
+        std::cerr << "persontrackd: --rate " << a.rate << ": expected a number > 0 or max\n";
+        return persontrack::kExitUsage;
+    }
+    pd::DaemonConfig config;
+    try {
+        for (const auto& s : a.sets) options.overrides.push_back(pd::parse_override(s));
+        config = pd::load_config(a.config_path, options.overrides);
+        if (a.replay.empty()) pd::check_environment(config);
+    } catch (const pd::ConfigError& e) {
+        std::cerr << "persontrackd: " << e.what() << "\n";
+        return persontrack::kExitConfig;
+    }
+    return a.check ? check_config(config, a) : run_daemon(config, options);
 }

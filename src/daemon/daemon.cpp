@@ -110,57 +110,72 @@ Daemon::~Daemon() {
         s.teardown();
 }
 
-void Daemon::start() {
-    State& s = *state_;
-    if (s.started_threads) return;
-    if (!s.options.replay_path.empty()) {
-        if (!std::filesystem::exists(s.options.replay_path))
-            throw DaemonError(s.options.replay_path + ": no such file", kExitNoInput);
-        s.info = replay_metadata(s.config, s.options.replay_path, s.metadata_from);
+namespace {
+
+// The sensor's metadata (the replay's file, or configure the sensor and fetch it), checked.
+ouster::SensorInfo load_sensor(const DaemonConfig& config, const DaemonOptions& options,
+                               std::string& metadata_from) {
+    ouster::SensorInfo info;
+    if (!options.replay_path.empty()) {
+        if (!std::filesystem::exists(options.replay_path))
+            throw DaemonError(options.replay_path + ": no such file", kExitNoInput);
+        info = replay_metadata(config, options.replay_path, metadata_from);
     } else {
         try {
-            if (s.config.sensor.configure) configure_sensor(s.config.sensor);
+            if (config.sensor.configure) configure_sensor(config.sensor);
         } catch (const SensorHttpError& e) {
             throw DaemonError(std::string("sensor.configure: ") + e.what(), e.exit_code);
         }
         try {
-            s.info = obtain_metadata(s.config.sensor, s.metadata_from);
+            info = obtain_metadata(config.sensor, metadata_from);
         } catch (const MetadataSourceError& e) {
             throw DaemonError(std::string("metadata: ") + e.what(), e.exit_code);
         }
     }
-    if (s.info.columns_per_frame <= 0 || s.info.pixels_per_column <= 0)
-        throw DaemonError(s.metadata_from + ": no usable lidar mode / pixels_per_column",
+    if (info.columns_per_frame <= 0 || info.pixels_per_column <= 0)
+        throw DaemonError(metadata_from + ": no usable lidar mode / pixels_per_column",
                           kExitDataErr);
-    spdlog::info("sensor {} {} {} ({}), metadata from {}", s.info.prod_line, s.info.lidar_mode,
-                 ouster::to_string(s.info.udp_profile_lidar),
-                 s.info.timestamp_mode.empty() ? "timestamp mode unknown" : s.info.timestamp_mode,
-                 s.metadata_from);
-    s.version = daemon_version_line(s.info, s.config.pipeline.preset);
+    spdlog::info("sensor {} {} {} ({}), metadata from {}", info.prod_line, info.lidar_mode,
+                 ouster::to_string(info.udp_profile_lidar),
+                 info.timestamp_mode.empty() ? "timestamp mode unknown" : info.timestamp_mode,
+                 metadata_from);
+    return info;
+}
 
-    // Outputs first, so a bad destination or file fails before anything runs.
+// Outputs first, so a bad destination or file fails before anything runs.
+void check_outputs(const DaemonConfig& config, const std::string& prod_sn) {
     try {
-        output::UdpPublisher check({s.config.output.udp.destinations,
-                                    static_cast<size_t>(s.config.output.udp.max_datagram_bytes),
-                                    s.config.output.udp.multicast_ttl});
+        output::UdpPublisher check({config.output.udp.destinations,
+                                    static_cast<size_t>(config.output.udp.max_datagram_bytes),
+                                    config.output.udp.multicast_ttl});
     } catch (const std::exception& e) {
         throw DaemonError(e.what(), kExitConfig);
     }
-    if (!s.config.output.file.path.empty()) {
+    if (!config.output.file.path.empty()) {
         try {
-            output::FileSink check({s.config.output.file.path, s.config.output.file.max_bytes,
-                                    s.config.output.file.keep});
+            output::FileSink check(
+                {config.output.file.path, config.output.file.max_bytes, config.output.file.keep});
         } catch (const std::exception& e) {
             throw DaemonError("output.file.path " + std::string(e.what()), kExitCantCreat);
         }
     }
-    if (!s.config.output.mqtt.url.empty()) {
+    if (!config.output.mqtt.url.empty()) {
         try {
-            mqtt_options(s.config.output.mqtt, s.info.prod_sn);  // password and CA files readable
+            mqtt_options(config.output.mqtt, prod_sn);  // password and CA files readable
         } catch (const std::exception& e) {
             throw DaemonError(e.what(), kExitConfig);
         }
     }
+}
+
+}  // namespace
+
+void Daemon::start() {
+    State& s = *state_;
+    if (s.started_threads) return;
+    s.info = load_sensor(s.config, s.options, s.metadata_from);
+    s.version = daemon_version_line(s.info, s.config.pipeline.preset);
+    check_outputs(s.config, s.info.prod_sn);
     if (!s.config.output.tcp.listen.empty()) {
         output::TcpServerOptions o;
         o.listen = s.config.output.tcp.listen;

@@ -30,6 +30,49 @@ bool classic_pcap(const std::string& path) {
     return magic == 0xa1b2c3d4 || magic == 0xd4c3b2a1 || magic == 0xa1b23c4d || magic == 0x4d3cb2a1;
 }
 
+// The fields of an IPv4 header carrying UDP that the reader uses.
+struct Ipv4Packet {
+    uint32_t src = 0, dst = 0;
+    uint16_t id = 0;
+    bool more_fragments = false;
+    size_t fragment_offset = 0;  // bytes
+    const uint8_t* payload = nullptr;
+    size_t payload_size = 0;
+    bool fragment() const { return more_fragments || fragment_offset != 0; }
+};
+
+enum class IpVerdict { Udp, Malformed, NotUdp };
+
+IpVerdict parse_ipv4(const uint8_t* ip, size_t n, Ipv4Packet& p) {
+    if (n < 20 || (ip[0] >> 4) != 4) return IpVerdict::Malformed;
+    const size_t ihl = size_t(ip[0] & 0x0f) * 4;
+    const size_t total = be16(ip + 2);
+    if (ihl < 20 || total < ihl || total > n) return IpVerdict::Malformed;
+    if (ip[9] != 17) return IpVerdict::NotUdp;
+    const uint16_t frag = be16(ip + 6);
+    p.more_fragments = frag & 0x2000;
+    p.fragment_offset = size_t(frag & 0x1fff) * 8;
+    p.id = be16(ip + 4);
+    p.src = be32(ip + 12);
+    p.dst = be32(ip + 16);
+    p.payload = ip + ihl;
+    p.payload_size = total - ihl;
+    return IpVerdict::Udp;
+}
+
+// The UDP header and payload into out (with the IP addresses); false when malformed.
+bool read_udp(const uint8_t* udp, size_t size, const Ipv4Packet& ip, UdpDatagram& out) {
+    if (size < 8) return false;
+    const size_t len = be16(udp + 4);
+    if (len < 8 || len > size) return false;
+    out.src_ip = ip.src;
+    out.dst_ip = ip.dst;
+    out.src_port = be16(udp);
+    out.dst_port = be16(udp + 2);
+    out.payload.assign(udp + 8, udp + len);
+    return true;
+}
+
 }  // namespace
 
 struct PcapReader::State {
@@ -41,6 +84,9 @@ struct PcapReader::State {
     std::vector<uint8_t> whole;  // a reassembled IP payload
     bool done = false;
     bool classic = false;  // whole_bytes can be counted
+
+    bool read_frame(pcap_pkthdr*& hdr, const u_char*& data);
+    bool reassemble(const Ipv4Packet& p, uint64_t time_ns);
 
     // Finds the IPv4 header in a link-layer frame; nullptr when it is not IPv4.
     const uint8_t* ip_start(const uint8_t* d, size_t n, size_t& left) const {
@@ -120,23 +166,47 @@ std::string PcapReader::link_type() const {
     return name ? name : std::to_string(state_->linktype);
 }
 
+// The next frame of the file; false at its end (a read error marks the file truncated).
+bool PcapReader::State::read_frame(pcap_pkthdr*& hdr, const u_char*& data) {
+    const int rc = pcap_next_ex(pcap, &hdr, &data);
+    if (rc == 1) return true;
+    if (rc == -1) {
+        counters.truncated_file = true;
+        counters.error = pcap_geterr(pcap);
+    }
+    done = true;
+    reassembler.clear();
+    counters.reassembly_dropped = reassembler.dropped();
+    return false;
+}
+
+// Adds a fragment; true with the whole UDP datagram in `whole` once its last piece is in.
+bool PcapReader::State::reassemble(const Ipv4Packet& p, uint64_t time_ns) {
+    ++counters.ipv4_fragments;
+    Ipv4Fragment f;
+    f.src_ip = p.src;
+    f.dst_ip = p.dst;
+    f.id = p.id;
+    f.protocol = 17;
+    f.offset = p.fragment_offset;
+    f.more_fragments = p.more_fragments;
+    f.data = p.payload;
+    f.size = p.payload_size;
+    f.time_ns = time_ns;
+    const uint64_t bad_before = reassembler.malformed();
+    const bool complete = reassembler.add(f, whole);
+    counters.malformed += reassembler.malformed() - bad_before;
+    counters.reassembly_dropped = reassembler.dropped();
+    if (complete) ++counters.reassembled;
+    return complete;
+}
+
 bool PcapReader::next(UdpDatagram& out) {
     State& s = *state_;
     PcapCounters& c = s.counters;
-    while (!s.done) {
-        pcap_pkthdr* hdr = nullptr;
-        const u_char* data = nullptr;
-        const int rc = pcap_next_ex(s.pcap, &hdr, &data);
-        if (rc != 1) {
-            if (rc == -1) {
-                c.truncated_file = true;
-                c.error = pcap_geterr(s.pcap);
-            }
-            s.done = true;
-            s.reassembler.clear();
-            c.reassembly_dropped = s.reassembler.dropped();
-            return false;
-        }
+    pcap_pkthdr* hdr = nullptr;
+    const u_char* data = nullptr;
+    while (!s.done && s.read_frame(hdr, data)) {
         ++c.frames;
         if (s.classic) c.whole_bytes += 16 + hdr->caplen;
         if (hdr->caplen < hdr->len) {  // cut by the snapshot length: the payload is incomplete
@@ -145,67 +215,25 @@ bool PcapReader::next(UdpDatagram& out) {
         }
         size_t n = 0;
         const uint8_t* ip = s.ip_start(data, hdr->caplen, n);
-        if (!ip) {
-            ++c.non_udp;
+        Ipv4Packet p;
+        const IpVerdict v = ip ? parse_ipv4(ip, n, p) : IpVerdict::NotUdp;
+        if (v != IpVerdict::Udp) {
+            ++(v == IpVerdict::NotUdp ? c.non_udp : c.malformed);
             continue;
         }
-        if (n < 20 || (ip[0] >> 4) != 4) {
-            ++c.malformed;
-            continue;
-        }
-        const size_t ihl = size_t(ip[0] & 0x0f) * 4;
-        const size_t total = be16(ip + 2);
-        if (ihl < 20 || total < ihl || total > n) {
-            ++c.malformed;
-            continue;
-        }
-        if (ip[9] != 17) {
-            ++c.non_udp;
-            continue;
-        }
-        const uint16_t frag = be16(ip + 6);
-        const bool more = frag & 0x2000;
-        const size_t frag_off = size_t(frag & 0x1fff) * 8;
-        const uint32_t src = be32(ip + 12), dst = be32(ip + 16);
         const uint64_t ts = uint64_t(hdr->ts.tv_sec) * 1000000000ull + uint64_t(hdr->ts.tv_usec);
-        const uint8_t* udp = ip + ihl;
-        size_t udp_len = total - ihl;
-        if (more || frag_off != 0) {
-            ++c.ipv4_fragments;
-            Ipv4Fragment f;
-            f.src_ip = src;
-            f.dst_ip = dst;
-            f.id = be16(ip + 4);
-            f.protocol = ip[9];
-            f.offset = frag_off;
-            f.more_fragments = more;
-            f.data = udp;
-            f.size = udp_len;
-            f.time_ns = ts;
-            const uint64_t bad_before = s.reassembler.malformed();
-            const bool whole = s.reassembler.add(f, s.whole);
-            c.malformed += s.reassembler.malformed() - bad_before;
-            c.reassembly_dropped = s.reassembler.dropped();
-            if (!whole) continue;
-            ++c.reassembled;
+        const uint8_t* udp = p.payload;
+        size_t udp_len = p.payload_size;
+        if (p.fragment()) {
+            if (!s.reassemble(p, ts)) continue;
             udp = s.whole.data();
             udp_len = s.whole.size();
         }
-        if (udp_len < 8) {
-            ++c.malformed;
-            continue;
-        }
-        const size_t len = be16(udp + 4);
-        if (len < 8 || len > udp_len) {
+        if (!read_udp(udp, udp_len, p, out)) {
             ++c.malformed;
             continue;
         }
         out.timestamp_ns = ts;
-        out.src_ip = src;
-        out.dst_ip = dst;
-        out.src_port = be16(udp);
-        out.dst_port = be16(udp + 2);
-        out.payload.assign(udp + 8, udp + len);
         return true;
     }
     return false;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <boost/endian/conversion.hpp>
 #include <cstring>
+#include <type_traits>
 
 namespace persontrack::ouster {
 
@@ -94,31 +95,29 @@ void decode_column(const PacketFormat& pf, const uint8_t* col, LidarScan& s, int
 }
 
 using BlockFn = void (*)(const PacketFormat&, const uint8_t*, LidarScan&, int);
-BlockFn block_fn(LidarProfile p) {
+
+// pick(std::integral_constant<LidarProfile, P>) for the runtime profile p: the one place that
+// turns a profile into a decoder folded at compile time.
+template <typename Pick>
+BlockFn for_profile(LidarProfile p, Pick pick) {
+    using L = LidarProfile;
     switch (p) {
-        case LidarProfile::Legacy:
-            return decode_block<LidarProfile::Legacy>;
-        case LidarProfile::RNG19_RFL8_SIG16_NIR16:
-            return decode_block<LidarProfile::RNG19_RFL8_SIG16_NIR16>;
-        case LidarProfile::RNG15_RFL8_NIR8:
-            return decode_block<LidarProfile::RNG15_RFL8_NIR8>;
-        case LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL:
-            return decode_block<LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL>;
+        case L::Legacy:
+            break;
+        case L::RNG19_RFL8_SIG16_NIR16:
+            return pick(std::integral_constant<L, L::RNG19_RFL8_SIG16_NIR16>{});
+        case L::RNG15_RFL8_NIR8:
+            return pick(std::integral_constant<L, L::RNG15_RFL8_NIR8>{});
+        case L::RNG19_RFL8_SIG16_NIR16_DUAL:
+            return pick(std::integral_constant<L, L::RNG19_RFL8_SIG16_NIR16_DUAL>{});
     }
-    return decode_block<LidarProfile::Legacy>;
+    return pick(std::integral_constant<L, L::Legacy>{});
+}
+BlockFn block_fn(LidarProfile p) {
+    return for_profile(p, [](auto k) -> BlockFn { return decode_block<decltype(k)::value>; });
 }
 BlockFn column_fn(LidarProfile p) {
-    switch (p) {
-        case LidarProfile::Legacy:
-            return decode_column<LidarProfile::Legacy>;
-        case LidarProfile::RNG19_RFL8_SIG16_NIR16:
-            return decode_column<LidarProfile::RNG19_RFL8_SIG16_NIR16>;
-        case LidarProfile::RNG15_RFL8_NIR8:
-            return decode_column<LidarProfile::RNG15_RFL8_NIR8>;
-        case LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL:
-            return decode_column<LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL>;
-    }
-    return decode_column<LidarProfile::Legacy>;
+    return for_profile(p, [](auto k) -> BlockFn { return decode_column<decltype(k)::value>; });
 }
 
 template <typename T>
@@ -156,23 +155,21 @@ uint64_t bad_packets(const BatcherCounters& c) {
 }
 
 void add_counters(BatcherCounters& sum, const BatcherCounters& c) {
-    sum.packets += c.packets;
-    sum.wrong_size += c.wrong_size;
-    sum.bad_crc += c.bad_crc;
-    sum.crc_ok += c.crc_ok;
-    sum.bad_measurement_id += c.bad_measurement_id;
-    sum.invalid_columns += c.invalid_columns;
-    sum.lost_columns += c.lost_columns;
-    sum.complete_scans += c.complete_scans;
-    sum.incomplete_scans += c.incomplete_scans;
-    sum.late_packets += c.late_packets;
-    sum.init_id_changes += c.init_id_changes;
-    sum.unfinished_at_end += c.unfinished_at_end;
-    sum.discarded_scans += c.discarded_scans;
+    using B = BatcherCounters;
+    // Every plain count (last_wrong_size is a size, not a count).
+    static constexpr uint64_t B::*kCounts[] = {
+        &B::packets,         &B::wrong_size,         &B::bad_crc,
+        &B::crc_ok,          &B::bad_measurement_id, &B::invalid_columns,
+        &B::lost_columns,    &B::complete_scans,     &B::incomplete_scans,
+        &B::late_packets,    &B::init_id_changes,    &B::unfinished_at_end,
+        &B::discarded_scans, &B::missed_frames,      &B::frame_id_resets,
+        &B::wide_packets};
+    static_assert(sizeof(kCounts) / sizeof(kCounts[0]) * sizeof(uint64_t) + sizeof(size_t) +
+                          sizeof(B::rejected) ==
+                      sizeof(B),
+                  "a BatcherCounters member is missing from kCounts");
+    for (auto m : kCounts) sum.*m += c.*m;
     if (c.last_wrong_size) sum.last_wrong_size = c.last_wrong_size;
-    sum.missed_frames += c.missed_frames;
-    sum.frame_id_resets += c.frame_id_resets;
-    sum.wide_packets += c.wide_packets;
     for (size_t r = 0; r < sum.rejected.size(); ++r) sum.rejected[r] += c.rejected[r];
 }
 

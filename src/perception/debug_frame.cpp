@@ -10,18 +10,19 @@ void label_points(const VoxelSet& voxels, const SuperVoxel& v, PointLabel label,
         d.point_labels[size_t(voxels.members[size_t(v.first + k)])] = label;
 }
 
+// The debug records keep plain x/y/z fields (the JSON's), filled from Eigen vectors.
+template <typename V, typename T>
+void put(const V& v, T& x, T& y, T& z) {
+    x = v.x();
+    y = v.y();
+    z = v.z();
+}
+
 DebugVoxel debug_voxel(const SuperVoxel& v, int object) {
     DebugVoxel dv;
-    dv.x = v.centre.x();
-    dv.y = v.centre.y();
-    dv.z = v.centre.z();
-    const Eigen::Vector3f s = v.dims();
-    dv.sx = s.x();
-    dv.sy = s.y();
-    dv.sz = s.z();
-    dv.nx = v.normal.x();
-    dv.ny = v.normal.y();
-    dv.nz = v.normal.z();
+    put(v.centre, dv.x, dv.y, dv.z);
+    put(v.dims(), dv.sx, dv.sy, dv.sz);
+    put(v.normal, dv.nx, dv.ny, dv.nz);
     dv.points = v.count;
     dv.object = object;
     return dv;
@@ -29,18 +30,12 @@ DebugVoxel debug_voxel(const SuperVoxel& v, int object) {
 
 DebugObject debug_object(const Object& o, int track_id) {
     DebugObject dob;
-    dob.x = o.centroid.x();
-    dob.y = o.centroid.y();
-    dob.z = o.centroid.z();
+    put(o.centroid, dob.x, dob.y, dob.z);
     dob.width = o.width;
     dob.length = o.length;
     dob.height = o.height;
-    dob.min_x = o.min.x();
-    dob.min_y = o.min.y();
-    dob.min_z = o.min.z();
-    dob.max_x = o.max.x();
-    dob.max_y = o.max.y();
-    dob.max_z = o.max.z();
+    put(o.min, dob.min_x, dob.min_y, dob.min_z);
+    put(o.max, dob.max_x, dob.max_y, dob.max_z);
     dob.points = o.points;
     dob.votes = o.votes;
     dob.person = o.person;

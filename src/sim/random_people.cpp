@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "persontrack/numeric.h"
 #include "persontrack/sim/motion.h"
 #include "random_draw.h"
 
@@ -11,8 +12,6 @@ namespace persontrack::sim::gen {
 namespace {
 
 using namespace random_limits;
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct People {
     Draw& d;
@@ -193,7 +192,7 @@ void walk_in(People& g) {
     P2 o = beyond(g.sc, in, 0.5 * g.sc.room.corridor_depth), i = beyond(g.sc, in, -0.8);
     p.start = {Draw::r3(o[0]), Draw::r3(o[1])};
     i = {Draw::r3(i[0]), Draw::r3(i[1])};
-    p.heading_deg = Draw::r3(std::atan2(i[1] - o[1], i[0] - o[0]) * 180 / kPi);
+    p.heading_deg = Draw::r3(std::atan2(i[1] - o[1], i[0] - o[0]) * 180 / kPi<double>);
     const double v = speed(g);
     p.script.push_back(walk({i}, v));
     ++g.facts.walk_ins;
@@ -220,7 +219,7 @@ bool group(People& g, int n) {
     for (int tries = 0; tries < 40; ++tries) {
         P2 a;
         if (!g.space.random_free(d, a)) continue;
-        const double dir = d.uniform(-kPi, kPi), len = d.uniform(4, 15);
+        const double dir = d.uniform(-kPi<double>, kPi<double>), len = d.uniform(4, 15);
         const double gap = d.uniform(kMinGroupGap, kMaxGroupGap);
         const double ux = std::cos(dir), uy = std::sin(dir);
         std::vector<P2> from, to;
@@ -238,7 +237,7 @@ bool group(People& g, int n) {
         for (int k = 0; k < n; ++k) {
             PersonSpec p = body(g);
             p.start = from[size_t(k)];
-            p.heading_deg = Draw::r3(dir * 180 / kPi);
+            p.heading_deg = Draw::r3(dir * 180 / kPi<double>);
             for (double t = 0; t < g.T; t += 2 * (len / v + pause + 1.3)) {
                 p.script.push_back(walk({to[size_t(k)]}, v));
                 p.script.push_back(timed(ActionKind::Stand, pause));
@@ -259,8 +258,8 @@ bool crossing(People& g) {
     for (int tries = 0; tries < 40; ++tries) {
         P2 c;
         if (!g.space.random_free(d, c)) continue;
-        const double dir0 = d.uniform(-kPi, kPi);
-        const double dirs[2] = {dir0, dir0 + d.uniform(kPi / 3, kPi)};
+        const double dir0 = d.uniform(-kPi<double>, kPi<double>);
+        const double dirs[2] = {dir0, dir0 + d.uniform(kPi<double> / 3, kPi<double>)};
         PersonSpec ps[2];
         double reach[2], v[2];
         P2 s[2], e[2];
@@ -278,7 +277,7 @@ bool crossing(People& g) {
         for (int k = 0; k < 2; ++k) {
             ps[k] = body(g);
             ps[k].start = s[k];
-            ps[k].heading_deg = Draw::r3(dirs[k] * 180 / kPi);
+            ps[k].heading_deg = Draw::r3(dirs[k] * 180 / kPi<double>);
             ps[k].script.push_back(timed(ActionKind::Stand, std::max(0.2, meet - reach[k])));
             ps[k].script.push_back(walk({e[k]}, v[k]));
             g.sc.persons.push_back(ps[k]);

@@ -52,7 +52,12 @@ private:
         std::vector<uint8_t> data;
         std::vector<uint8_t> blocks;  // one flag per 8-byte block
     };
-    void drop(size_t index);
+    void drop(size_t index);     // forget a datagram
+    void discard(size_t index);  // drop and count it as dropped
+    void expire(uint64_t now_ns);
+    size_t find_or_open(const Ipv4Fragment& f);
+    bool consistent_end(Set& s, const Ipv4Fragment& f, size_t end) const;
+    bool make_room(size_t& index, size_t end);
 
     ReassemblyLimits limits_;
     std::vector<Set> sets_;
