@@ -39,6 +39,7 @@ find_package(Freetype REQUIRED)    # text on render --labels pictures
 find_package(Fontconfig REQUIRED)  # finds the font file for it
 find_package(benchmark REQUIRED)
 find_package(OpenSSL REQUIRED)  # libcrypto's EVP md5 for the decode digest
+find_package(SQLite3 REQUIRED)  # the zone counts history (libsqlite3-dev)
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search filters segmentation)
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
 pkg_check_modules(MOSQUITTO REQUIRED IMPORTED_TARGET libmosquitto)  # output.mqtt (docs/mqtt.md)
@@ -73,7 +74,10 @@ persontrack_layer(pt_sim sim pt_io pt_ouster yaml-cpp Eigen3::Eigen PNG::PNG nlo
 persontrack_layer(pt_eval eval pt_perception nlohmann_json::nlohmann_json)  # score.cpp assigns with perception/assignment.h
 persontrack_layer(pt_output output pt_perception Boost::boost nlohmann_json::nlohmann_json Threads::Threads
                   PkgConfig::MOSQUITTO)
-persontrack_layer(pt_daemon daemon pt_output pt_perception pt_io pt_ouster spdlog::spdlog yaml-cpp
+# Zones, lines, counters and the site frame (docs/zones.md); below the daemon and eval.
+persontrack_layer(pt_zones zones pt_output pt_perception yaml-cpp nlohmann_json::nlohmann_json
+                  SQLite::SQLite3)
+persontrack_layer(pt_daemon daemon pt_zones pt_output pt_perception pt_io pt_ouster spdlog::spdlog yaml-cpp
                   PkgConfig::SYSTEMD Boost::boost Threads::Threads)
 
 # The PCL baseline a user would write instead (bench --baseline); kept out of the pipeline.
@@ -96,7 +100,7 @@ endif()
 # persontrack: the toolkit; one file per subcommand under src/apps/cli/.
 file(GLOB cli_srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/apps/cli/*.cpp")
 add_executable(persontrack src/apps/persontrack.cpp ${cli_srcs})
-target_link_libraries(persontrack PRIVATE pt_daemon pt_sim pt_eval pt_output pt_perception
+target_link_libraries(persontrack PRIVATE pt_daemon pt_zones pt_sim pt_eval pt_output pt_perception
                       pt_pcl_baseline pt_io pt_ouster CLI11::CLI11 spdlog::spdlog benchmark::benchmark
                       Freetype::Freetype Fontconfig::Fontconfig)
 target_compile_definitions(persontrack PRIVATE PERSONTRACK_VERSION="${PROJECT_VERSION}")
@@ -160,8 +164,8 @@ if(PERSONTRACK_TESTS)
     endif()
     add_executable(test_${layer} tests/main.cpp ${srcs})
     target_include_directories(test_${layer} PRIVATE "${CMAKE_SOURCE_DIR}/tests")
-    target_link_libraries(test_${layer} PRIVATE Catch2::Catch2 pt_test_paths pt_daemon pt_sim
-                          pt_eval pt_output pt_perception pt_pcl_baseline pt_io pt_ouster)
+    target_link_libraries(test_${layer} PRIVATE Catch2::Catch2 pt_test_paths pt_daemon pt_zones
+                          pt_sim pt_eval pt_output pt_perception pt_pcl_baseline pt_io pt_ouster)
     add_dependencies(test_${layer} persontrack)
     if(TARGET persontrackd)
       add_dependencies(test_${layer} persontrackd)

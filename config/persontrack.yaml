@@ -331,6 +331,32 @@ output:
     # Reconnect backoff: the first retry after reconnect_min_s, doubling up to reconnect_max_s.
     reconnect_min_s: 0.5
     reconnect_max_s: 30.0
+  # Seconds between COUNTS lines (with zones); the totals are saved and a history row written
+  # this often, so a crash loses at most this much counting.
+  counts_interval_s: 60.0
+
+# The sensor's pose in the building's ("site") frame; setting any key reports tracks, zones
+# and events in that frame (VERSION says "frame":"site"). A restart applies it. docs/zones.md.
+# site:
+#   x: 0.0          # sensor origin in the site frame, m
+#   y: 0.0
+#   z: 0.0          # height of the sensor origin above the site floor, m
+#   yaw_deg: 0.0    # about the site's z (counter-clockwise seen from above)
+#   pitch_deg: 0.0  # then about y
+#   roll_deg: 0.0   # then about x
+
+# Zones and lines (count, line, exclude) in the site frame: ZONE and COUNTS lines.
+zones:
+  # The zones file (docs/zones.md); empty: no zones.
+  file: ""
+  # Totals since the first start, kept across restarts and crashes. auto:
+  # $STATE_DIRECTORY/zone-totals.json under systemd (StateDirectory=), else not kept.
+  state_file: auto
+  # SQLite history, a row per zone and interval (persontrack counts). auto: zone-history.sqlite
+  # beside the state file.
+  history_db: auto
+  # Days of history kept; 0 keeps none.
+  history_days: 90
 
 log:
   # trace, debug, info, warn, error, critical or off. debug adds a line per processed scan

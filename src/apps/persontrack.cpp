@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
     persontrack::cli::add_sensor_replay(app, exit_code);
     persontrack::cli::add_sensor_config(app, exit_code);
     persontrack::cli::add_scan_stats(app, exit_code);
+    persontrack::cli::add_counts(app, exit_code);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

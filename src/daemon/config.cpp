@@ -96,7 +96,7 @@ struct Schema {
     Schema() {
         for (auto keys :
              {detail::daemon_keys(), detail::sensor_configure_keys(), detail::pipeline_keys(),
-              detail::mqtt_keys()})
+              detail::mqtt_keys(), detail::zone_keys()})
             for (auto& k : keys) {
                 for (size_t dot = k.path.find('.'); dot != std::string::npos;
                      dot = k.path.find('.', dot + 1))
@@ -217,7 +217,8 @@ DaemonConfig load_config(const std::string& path, const std::vector<Override>& o
 std::vector<std::string> restart_keys_changed(const DaemonConfig& running,
                                               const DaemonConfig& fresh) {
     const auto restart_only = [](const std::string& key) {
-        return key.rfind("sensor.", 0) == 0 || key == "output.tcp.listen" ||
+        return key.rfind("sensor.", 0) == 0 || key.rfind("site.", 0) == 0 ||
+               key == "output.tcp.listen" ||
                key == "output.tcp.send_buffer_bytes";
     };
     // A key unset on one side has its default there: compare what each side says, or "".

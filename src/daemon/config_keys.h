@@ -79,5 +79,6 @@ std::vector<Key> pipeline_keys();
 std::vector<Key> daemon_keys();
 std::vector<Key> sensor_configure_keys();  // config_sensor_configure_keys.cpp
 std::vector<Key> mqtt_keys();              // config_mqtt_keys.cpp
+std::vector<Key> zone_keys();              // config_zone_keys.cpp: site.*, zones.*
 
 }  // namespace persontrack::daemon::detail

@@ -174,7 +174,7 @@ void Daemon::start() {
     State& s = *state_;
     if (s.started_threads) return;
     s.info = load_sensor(s.config, s.options, s.metadata_from);
-    s.version = daemon_version_line(s.info, s.config.pipeline.preset);
+    s.version = daemon_version_line(s.info, s.config.pipeline.preset, s.config.site);
     check_outputs(s.config, s.info.prod_sn);
     if (!s.config.output.tcp.listen.empty()) {
         output::TcpServerOptions o;

@@ -227,7 +227,7 @@ void Daemon::State::apply_new_info(const ouster::SensorInfo& fresh) {
                 "metadata reloaded from " + metadata_from + ": " + fresh.prod_line + " " +
                     fresh.lidar_mode);
     std::lock_guard<std::mutex> lock(version_mutex);
-    version = daemon_version_line(fresh, config.pipeline.preset);
+    version = daemon_version_line(fresh, config.pipeline.preset, config.site);
 }
 
 // Replay: the capture's packets at their capture pacing (times rate), through on_lidar like

@@ -11,7 +11,8 @@ namespace persontrack::daemon {
 
 using Json = nlohmann::ordered_json;
 
-std::string daemon_version_line(const ouster::SensorInfo& info, const std::string& preset) {
+std::string daemon_version_line(const ouster::SensorInfo& info, const std::string& preset,
+                                const SiteConfig& site) {
     output::VersionInfo v;
     v.release = PERSONTRACK_VERSION_STRING;
     v.sensor = info.prod_line;
@@ -22,7 +23,14 @@ std::string daemon_version_line(const ouster::SensorInfo& info, const std::strin
     j["firmware"] = info.fw_rev;
     j["udp_profile_lidar"] = ouster::to_string(info.udp_profile_lidar);
     j["timestamp_mode"] = info.timestamp_mode.empty() ? "unknown" : info.timestamp_mode;
-    j["frame"] = "sensor";
+    j["frame"] = site.set ? "site" : "sensor";
+    if (site.set)  // the pose, so a client can go back to the sensor frame (docs/zones.md)
+        j["site"] = {{"x", site.pose.x},
+                     {"y", site.pose.y},
+                     {"z", site.pose.z},
+                     {"yaw_deg", site.pose.yaw_deg},
+                     {"pitch_deg", site.pose.pitch_deg},
+                     {"roll_deg", site.pose.roll_deg}};
     return j.dump();
 }
 

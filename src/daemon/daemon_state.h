@@ -143,6 +143,7 @@ struct Daemon::State {
 inline void name_thread(const char* name) { pthread_setname_np(pthread_self(), name); }
 
 // daemon_lines.cpp: the VERSION line with the daemon's extra fields.
-std::string daemon_version_line(const ouster::SensorInfo& info, const std::string& preset);
+std::string daemon_version_line(const ouster::SensorInfo& info, const std::string& preset,
+                                const SiteConfig& site);
 
 }  // namespace persontrack::daemon

@@ -8,6 +8,7 @@
 #include "daemon_sinks.h"
 #include "daemon_state.h"
 #include "daemon_status.h"
+#include "daemon_zones.h"
 #include "persontrack/daemon/logging.h"
 #include "persontrack/daemon/systemd_notify.h"
 #include "persontrack/output/track_json.h"
@@ -52,6 +53,7 @@ public:
         } catch (const std::exception& e) {
             spdlog::error("output: {}", e.what());  // start() checked these; keep running without
         }
+        zones_.configure(s.config, Steady::now());
     }
 
     void run() {
@@ -67,8 +69,10 @@ public:
             check_silence(now);
             if (now >= next_status_) send_status(now);
             sinks_.tick(now);
+            send_counts(now);
             if (!got) stop_after_replay();
         }
+        zones_.finish(host_ns());  // a clean stop loses nothing of the interval
         sinks_.flush();
     }
 
@@ -106,8 +110,11 @@ private:
                 s_.tcp->set_limits(fresh.output.tcp.queue_lines,
                                    fresh.output.tcp.disconnect_dropped,
                                    fresh.output.tcp.max_clients);
-            const std::string version = daemon_version_line(geometry_, fresh.pipeline.preset);
+            const std::string version =
+                daemon_version_line(geometry_, fresh.pipeline.preset, s_.config.site);
             sinks_.configure(fresh.output, version, geometry_.prod_sn);
+            fresh.site = s_.config.site;  // the pose is a restart key
+            zones_.configure(fresh, now);
             set_log_level(fresh.log.level);
             {  // new clients learn the preset now running
                 std::lock_guard<std::mutex> lock(s_.version_mutex);
@@ -119,6 +126,7 @@ private:
             c.frame_period_set = fresh.frame_period_set;
             c.output = fresh.output;
             c.log = fresh.log;
+            c.zones = fresh.zones;
             status_period_ = status_period_of(c.output);
             next_status_ = std::min(next_status_, now + status_period_);
             spdlog::info("reloaded {} (pipeline and output settings; sensor.* needs a restart)",
@@ -172,12 +180,16 @@ private:
         follow_geometry(item.generation);
         if (!tracker_.fits(item.scan)) return;
         feed_imu();
-        const TrackedScan t = tracker_.track(item.scan, [&](double) {
-            const double latency = ms_between(item.complete, Steady::now());
-            return FrameStamp{host_ns(), latency};
-        });
+        const TrackedScan t = tracker_.track(
+            item.scan,
+            [&](double) {
+                const double latency = ms_between(item.complete, Steady::now());
+                return FrameStamp{host_ns(), latency};
+            },
+            [&](perception::FrameResult& r, const FrameStamp& at) { zones_.apply(r, at.time_ns); });
         if (s_.tcp) s_.tcp->publish(t.line);
         sinks_.frame(t.result, t.line, t.stamp.time_ns, t.stamp.latency_ms);
+        for (const auto& line : zones_.take_events()) emit(line);
         ++s_.frames_processed;
         pipeline_ms_.add(t.processing_s * 1e3);
         latency_.add(ms_between(item.complete, Steady::now()));
@@ -290,6 +302,12 @@ private:
         pipeline_ms_.clear();
     }
 
+    // COUNTS every output.counts_interval_s when zones are set.
+    void send_counts(Steady::time_point now) {
+        const std::string line = zones_.tick(now, host_ns());
+        if (!line.empty()) emit(line);
+    }
+
     // --exit-after-replay: stop once the capture has ended and every scan is through.
     void stop_after_replay() {
         if (!s_.replay_done || !s_.options.exit_after_replay || s_.queue.size() != 0) return;
@@ -305,6 +323,7 @@ private:
     bool view_moving_ = false;
     int view_moves_ = 0;
     Sinks sinks_;
+    ZoneOutput zones_;
     const uint64_t watchdog_us_ = watchdog_interval_us();
     Steady::time_point next_watchdog_ = Steady::now();
     Steady::duration status_period_;

@@ -20,7 +20,8 @@ ScanTracker::ScanTracker(const ouster::SensorInfo& info, const perception::Pipel
       lut_(ouster::make_xyz_lut(info)),
       pixel_shift_by_row_(info.pixel_shift_by_row) {}
 
-TrackedScan ScanTracker::track(const ouster::LidarScan& scan, const StampFn& stamp) {
+TrackedScan ScanTracker::track(const ouster::LidarScan& scan, const StampFn& stamp,
+                               const PrepareFn& prepare) {
     using Steady = std::chrono::steady_clock;
     const auto t0 = Steady::now();
     perception::make_scan_points(scan, lut_, pixel_shift_by_row_, points_);
@@ -28,6 +29,7 @@ TrackedScan ScanTracker::track(const ouster::LidarScan& scan, const StampFn& sta
     out.result = pipeline_.process(points_);
     out.processing_s = std::chrono::duration<double>(Steady::now() - t0).count();
     out.stamp = stamp(out.processing_s);
+    if (prepare) prepare(out.result, out.stamp);
     out.line = output::tracks_line(out.result, out.stamp.time_ns, out.stamp.latency_ms);
     return out;
 }

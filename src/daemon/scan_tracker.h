@@ -26,6 +26,9 @@ struct FrameStamp {
 // (live: host clock and scan-complete latency; offline: capture time and the pacing clock).
 using StampFn = std::function<FrameStamp(double processing_s)>;
 
+// Called with the result before its TRACKS line is made (the daemon's site frame and zones).
+using PrepareFn = std::function<void(perception::FrameResult& result, const FrameStamp& stamp)>;
+
 struct TrackedScan {
     perception::FrameResult result;
     std::string line;  // TRACKS line, no newline
@@ -45,7 +48,8 @@ public:
 
     // A scan of another size than the geometry cannot be projected: skip it.
     bool fits(const ouster::LidarScan& scan) const { return scan.w == lut_.w && scan.h == lut_.h; }
-    TrackedScan track(const ouster::LidarScan& scan, const StampFn& stamp);
+    TrackedScan track(const ouster::LidarScan& scan, const StampFn& stamp,
+                      const PrepareFn& prepare = {});
 
     // New sensor geometry (metadata after a restart): forgets background and tracks.
     void set_geometry(const ouster::SensorInfo& info, const perception::PipelineParams& params);

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "persontrack/perception/params.h"
+#include "persontrack/zones/site.h"
+#include "persontrack/zones/zones.h"
 
 namespace persontrack::daemon {
 
@@ -93,10 +95,26 @@ struct OutputConfig {
     FileConfig file;
     MqttConfig mqtt;
     double status_interval_s = 1.0;
+    double counts_interval_s = 60.0;  // COUNTS line (and state file, history row) this often
 };
 
 struct LogConfig {
     std::string level = "info";  // trace, debug, info, warn, error, critical, off
+};
+
+// site.*: the sensor's pose in the building's frame; tracks are reported in it when set.
+struct SiteConfig {
+    bool set = false;  // any site.* key given
+    zones::SitePose pose;
+};
+
+// zones.*: the zones file (docs/zones.md) and where the counters are kept.
+struct ZonesConfig {
+    std::string file;                 // "" no zones
+    zones::ZoneSet set;               // loaded from file with the config
+    std::string state_file = "auto";  // "auto": $STATE_DIRECTORY/zone-totals.json under systemd
+    std::string history_db = "auto";  // "auto": zone-history.sqlite beside the state file
+    double history_days = 90;         // history rows older than this are deleted
 };
 
 struct DaemonConfig {
@@ -106,6 +124,8 @@ struct DaemonConfig {
         false;  // pipeline.frame_period_s given; else taken from the sensor mode
     OutputConfig output;
     LogConfig log;
+    SiteConfig site;
+    ZonesConfig zones;
     std::string source = "<defaults>";         // file the config came from, for messages
     std::string metadata_where;                // "FILE:LINE:COL" of sensor.metadata, for messages
     std::map<std::string, std::string> given;  // key path -> value as written (file, then --set)

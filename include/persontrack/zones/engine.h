@@ -1,0 +1,77 @@
+// Tracks -> zone events and counters (docs/zones.md): plain state updated by free functions, the
+// same for the daemon's tracks and for the simulator's truth (persontrack eval --zones).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "persontrack/zones/zones.h"
+
+namespace persontrack::zones {
+
+// One track (or truth person) in the site frame at one instant.
+struct TrackPoint {
+    int64_t id = 0;
+    double x = 0, y = 0, z = 0;
+    bool seen = true;  // false: coasting (predicted, not seen): it holds its zones, moves none
+};
+
+// enter/exit (count zones), in/out (lines). "how": crossed (the edge or line), born (first seen
+// inside), lost (the track ended inside). Only crossings count as entries and exits, so a track
+// lost and found again inside a zone does not count twice.
+struct ZoneEvent {
+    size_t zone = 0;  // index into ZoneSet::zones
+    std::string event;
+    std::string how;
+    int64_t track = 0;
+    double time_s = 0;
+    double x = 0, y = 0;
+    double dwell_s = -1;  // on exit: time since the enter
+};
+
+struct ZoneCounts {
+    int64_t entries = 0, exits = 0;  // lines: in, out
+    int64_t visits = 0;              // exits with a dwell (count zones)
+    double dwell_sum_s = 0;
+};
+
+struct LineSide {
+    int side = 0;   // -1 right, +1 left
+    Point2 anchor;  // last place it was clearly on that side
+};
+
+struct Visit {
+    double entered_s = 0;
+    Point2 at;  // last place seen inside
+};
+
+struct ZoneTrackState {
+    std::map<int64_t, Visit> inside;    // count zones
+    std::set<int64_t> outside;          // count zones: tracks seen clearly outside
+    std::map<int64_t, LineSide> sides;  // lines
+};
+
+struct ZoneState {
+    std::vector<ZoneTrackState> per_zone;
+    std::vector<ZoneCounts> interval, total;
+    std::set<int64_t> known;     // tracks of the last reported() call, to tell a birth
+    std::set<int64_t> excluded;  // born inside an exclude zone: never reported
+};
+
+ZoneState make_state(const ZoneSet& zones);
+
+// Which tracks an exclude zone hides (born inside one, or inside one now); true = report it.
+// Updates the born-inside memory.
+std::vector<bool> reported(const ZoneSet& zones, ZoneState& state,
+                           const std::vector<TrackPoint>& tracks);
+// One frame: the events it causes, counters updated. Tracks missing from `tracks` have ended.
+std::vector<ZoneEvent> update(const ZoneSet& zones, ZoneState& state, double time_s,
+                              const std::vector<TrackPoint>& tracks);
+int64_t occupancy(const ZoneState& state, size_t zone);
+// Starts a new interval (the COUNTS line has been written).
+void next_interval(ZoneState& state);
+
+}  // namespace persontrack::zones

@@ -1,0 +1,190 @@
+// The zone engine on scripted walks: enter/exit with dwell, hysteresis on edges, line crossings
+// by direction, births and losses, exclude zones, and the zones file's checks.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "persontrack/zones/engine.h"
+#include "persontrack/zones/geometry.h"
+#include "persontrack/zones/site.h"
+#include "persontrack/zones/zones.h"
+
+namespace pz = persontrack::zones;
+
+namespace {
+
+const char* kZones = R"(
+hysteresis_m: 0.3
+zones:
+  - name: room
+    kind: count
+    polygon: [[0, 0], [4, 0], [4, 3], [0, 3]]
+  - name: door
+    kind: line
+    line: [[6, -1], [6, 4]]
+  - name: mirror
+    kind: exclude
+    polygon: [[10, 0], [11, 0], [11, 1], [10, 1]]
+)";
+
+struct Run {
+    pz::ZoneSet set = pz::parse_zones(kZones, "test.yaml");
+    pz::ZoneState state = pz::make_state(set);
+    double t = 0;
+    std::vector<pz::ZoneEvent> events;
+    // One frame at 10 Hz with these tracks.
+    void frame(const std::vector<pz::TrackPoint>& tracks) {
+        t += 0.1;
+        for (auto& e : pz::update(set, state, t, tracks)) events.push_back(e);
+    }
+    // Track `id` walks from a to b in `steps` frames.
+    void walk(int64_t id, pz::Point2 a, pz::Point2 b, int steps) {
+        for (int i = 0; i <= steps; ++i) {
+            const double f = double(i) / steps;
+            frame({{id, a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), 1.0, true}});
+        }
+    }
+    int count(const std::string& event, const std::string& how = "crossed") const {
+        int n = 0;
+        for (const auto& e : events) n += e.event == event && e.how == how;
+        return n;
+    }
+};
+
+}  // namespace
+
+TEST_CASE("zones: signed distances and crossings", "[zones]") {
+    const std::vector<pz::Point2> square{{0, 0}, {4, 0}, {4, 3}, {0, 3}};
+    CHECK(pz::polygon_signed_distance(square, {2, 1}) == Approx(1.0));
+    CHECK(pz::polygon_signed_distance(square, {-0.5, 1}) == Approx(-0.5));
+    const std::vector<pz::Point2> line{{0, 0}, {0, 5}};  // walking north: left is -x
+    CHECK(pz::polyline_signed_distance(line, {-1, 2}) == Approx(1.0));
+    CHECK(pz::polyline_signed_distance(line, {2, 2}) == Approx(-2.0));
+    CHECK(pz::crosses_polyline(line, {-1, 2}, {1, 2}));
+    CHECK_FALSE(pz::crosses_polyline(line, {-1, 6}, {1, 6}));  // past its end
+}
+
+TEST_CASE("zones: a walk in and out is one entry and one exit with its dwell", "[zones]") {
+    Run r;
+    r.walk(1, {-2, 1.5}, {2, 1.5}, 40);  // in, 2 m deep
+    CHECK(pz::occupancy(r.state, 0) == 1);
+    for (int i = 0; i < 30; ++i) r.frame({{1, 2, 1.5, 1.0, true}});  // 3 s inside
+    r.walk(1, {2, 1.5}, {-2, 1.5}, 40);
+    CHECK(r.count("enter") == 1);
+    CHECK(r.count("exit") == 1);
+    CHECK(pz::occupancy(r.state, 0) == 0);
+    CHECK(r.state.total[0].entries == 1);
+    CHECK(r.state.total[0].exits == 1);
+    // Entered at the first frame 0.15 m inside (x=0.2, t=2.3 s), left at the first 0.15 m
+    // outside on the way back (x=-0.2, t=9.4 s).
+    REQUIRE(r.state.total[0].visits == 1);
+    CHECK(r.state.total[0].dwell_sum_s == Approx(7.1));
+}
+
+TEST_CASE("zones: wandering on an edge within the hysteresis counts once", "[zones]") {
+    // Proves the hysteresis: +-0.14 m about the edge (less than half the 0.3 m band) for 20 s
+    // after one clear entry gives no further event; +-0.2 m gives one entry per real pass.
+    Run r;
+    r.walk(1, {-1, 1.5}, {0.5, 1.5}, 15);
+    for (int i = 0; i < 200; ++i) r.frame({{1, (i % 2 ? 0.14 : -0.14), 1.5, 1.0, true}});
+    CHECK(r.count("enter") == 1);
+    CHECK(r.count("exit") == 0);
+    Run wide;
+    wide.walk(1, {-1, 1.5}, {0.5, 1.5}, 15);
+    for (int i = 0; i < 10; ++i) wide.frame({{1, (i % 2 ? 0.2 : -0.2), 1.5, 1.0, true}});
+    CHECK(wide.count("enter") == 6);  // the first, then each of the 5 swings back in
+    CHECK(wide.count("exit") == 5);
+}
+
+TEST_CASE("zones: a line counts crossings by direction, not walks around its end", "[zones]") {
+    Run r;
+    r.walk(1, {7, 1}, {5, 1}, 20);  // right of the north-going line to its left: in
+    r.walk(1, {5, 1}, {7, 1}, 20);  // back: out
+    CHECK(r.count("in") == 1);
+    CHECK(r.count("out") == 1);
+    CHECK(r.state.total[1].entries == 1);
+    CHECK(r.state.total[1].exits == 1);
+    Run around;
+    around.walk(2, {7, 3}, {7, 5}, 20);  // past the end at y=4 ...
+    around.walk(2, {7, 5}, {5, 5}, 20);
+    around.walk(2, {5, 5}, {5, 3}, 20);  // ... and down on the other side
+    CHECK(around.count("in") == 0);
+    CHECK(around.count("out") == 0);
+    Run jitter;  // standing on the line, swaying 0.1 m
+    jitter.walk(3, {7, 1}, {6.1, 1}, 10);
+    for (int i = 0; i < 100; ++i) jitter.frame({{3, (i % 2 ? 6.1 : 5.9), 1, 1.0, true}});
+    CHECK(jitter.count("in") + jitter.count("out") == 0);
+}
+
+TEST_CASE("zones: a track born or lost inside is no entry or exit, occupancy is right", "[zones]") {
+    Run r;
+    r.frame({{5, 2, 1.5, 1.0, true}});  // first seen inside
+    CHECK(r.count("enter", "born") == 1);
+    CHECK(r.count("enter") == 0);
+    CHECK(pz::occupancy(r.state, 0) == 1);
+    r.frame({{5, 2, 1.5, 1.0, false}});  // coasting: still inside
+    CHECK(pz::occupancy(r.state, 0) == 1);
+    r.frame({});  // the track ended
+    CHECK(r.count("exit", "lost") == 1);
+    CHECK(r.count("exit") == 0);
+    CHECK(pz::occupancy(r.state, 0) == 0);
+    CHECK(r.state.total[0].entries == 0);
+    CHECK(r.state.total[0].exits == 0);
+}
+
+TEST_CASE("zones: exclude zones hide tracks born there for good, others while inside", "[zones]") {
+    Run r;
+    CHECK(pz::reported(r.set, r.state, {{1, 10.5, 0.5, 1, true}}) == std::vector<bool>{false});
+    CHECK(pz::reported(r.set, r.state, {{1, 12, 0.5, 1, true}}) == std::vector<bool>{false});
+    CHECK(pz::reported(r.set, r.state, {{1, 12, 0.5, 1, true}, {2, 9, 0.5, 1, true}}) ==
+          std::vector<bool>{false, true});
+    CHECK(pz::reported(r.set, r.state, {{2, 10.5, 0.5, 1, true}}) == std::vector<bool>{false});
+    CHECK(pz::reported(r.set, r.state, {{2, 12, 0.5, 1, true}}) == std::vector<bool>{true});
+}
+
+TEST_CASE("zones: height bands and the site pose", "[zones]") {
+    auto set = pz::parse_zones(
+        "zones:\n  - {name: mezzanine, kind: count, polygon: [[0,0],[4,0],[4,4]], height: [3, "
+        "5]}\n",
+        "z.yaml");
+    REQUIRE(set.zones.size() == 1);
+    auto state = pz::make_state(set);
+    pz::update(set, state, 0, {{1, 3, 1, 1.0, true}});  // below the band
+    CHECK(pz::occupancy(state, 0) == 0);
+    pz::update(set, state, 0.1, {{1, 3, 1, 4.0, true}});
+    CHECK(pz::occupancy(state, 0) == 1);
+
+    const pz::SitePose pose{10, 20, 2.5, 90, 0, 0};
+    const pz::Vec3 p = pz::to_site(pose, {1, 0, -1});
+    CHECK(p.x == Approx(10).margin(1e-9));
+    CHECK(p.y == Approx(21));
+    CHECK(p.z == Approx(1.5));
+    const pz::SitePose tilted{1, 2, 3, 30, 10, -5};
+    const pz::Vec3 back = pz::to_sensor(tilted, pz::to_site(tilted, {3, -2, 0.5}));
+    CHECK(back.x == Approx(3));
+    CHECK(back.y == Approx(-2));
+    CHECK(back.z == Approx(0.5));
+}
+
+TEST_CASE("zones: a bad zones file names its line and field", "[zones]") {
+    auto error_of = [](const std::string& text) {
+        try {
+            pz::parse_zones(text, "bad.yaml");
+        } catch (const pz::ZoneFileError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    CHECK(error_of("zones:\n  - {name: a, kind: count, polygon: [[0,0],[1,1]]}\n") ==
+          "bad.yaml:2:37: zones[0].polygon: needs at least 3 points, got 2");
+    CHECK(error_of("zones:\n  - {name: a, kind: door, line: [[0,0],[1,1]]}\n") ==
+          "bad.yaml:2:21: zones[0].kind: unknown kind 'door' (expected count, line or exclude)");
+    CHECK(error_of("zones:\n  - {name: a, kind: line, polygon: [[0,0],[1,1],[0,1]]}\n") ==
+          "bad.yaml:2:5: zones[0]: line zone needs 'line'");
+    CHECK(error_of("zones:\n  - {name: a, kind: line, line: [[0,0],[1,x]]}\n") ==
+          "bad.yaml:2:40: zones[0].line[1]: expected a number");
+    CHECK(error_of("zones:\n  - {name: a, kind: line, line: [[0,0],[1,1]]}\n  - {name: a, kind: "
+                   "line, line: [[0,0],[1,1]]}\n") ==
+          "bad.yaml:3:5: zones[1]: a second zone named 'a'");
+    CHECK(error_of("zone: []\n") == "bad.yaml:1:1: zone: unknown key (zones, hysteresis_m)");
+    CHECK(error_of("zones: [\n").rfind("bad.yaml:", 0) == 0);
+}
