@@ -71,7 +71,7 @@ persontrack_layer(pt_ouster ouster nlohmann_json::nlohmann_json OpenSSL::Crypto 
 persontrack_layer(pt_io io pt_ouster PkgConfig::PCAP Boost::boost Threads::Threads)
 persontrack_layer(pt_perception perception pt_ouster Eigen3::Eigen)
 persontrack_layer(pt_sim sim pt_io pt_ouster yaml-cpp Eigen3::Eigen PNG::PNG nlohmann_json::nlohmann_json)
-persontrack_layer(pt_eval eval pt_perception nlohmann_json::nlohmann_json)  # score.cpp assigns with perception/assignment.h
+persontrack_layer(pt_eval eval pt_perception pt_zones nlohmann_json::nlohmann_json)  # score.cpp assigns with perception/assignment.h
 persontrack_layer(pt_output output pt_perception Boost::boost nlohmann_json::nlohmann_json Threads::Threads
                   PkgConfig::MOSQUITTO)
 # Zones, lines, counters and the site frame (docs/zones.md); below the daemon and eval.

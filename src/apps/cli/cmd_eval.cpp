@@ -2,11 +2,15 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "commands.h"
 #include "input_error.h"
 #include "persontrack/eval/metrics.h"
+#include "persontrack/eval/zone_score.h"
 #include "persontrack/exit_codes.h"
+#include "persontrack/zones/zones.h"
 
 namespace persontrack::cli {
 namespace {
@@ -18,7 +22,49 @@ struct EvalOptions {
     bool with_coasting = false;
     bool breakdown = false;
     std::string events;
+    std::string zones;         // --zones: score zone counting too
+    std::vector<double> site;  // --site X,Y,Z[,YAW[,PITCH,ROLL]]
 };
+
+// A daemon's tracks file with site.* set says so in its VERSION line: its positions are in the
+// site frame already, and its pose is the one to put the truth in.
+bool site_from_version(const std::string& path, zones::SitePose& pose) {
+    std::ifstream in(path);
+    std::string line;
+    for (int i = 0; i < 20 && std::getline(in, line); ++i) {
+        if (line.find("\"VERSION\"") == std::string::npos) continue;
+        const auto j = nlohmann::json::parse(line, nullptr, false);
+        if (j.is_discarded() || j.value("frame", "") != "site" || !j.contains("site")) return false;
+        const auto& s = j["site"];
+        pose = {s.value("x", 0.0),       s.value("y", 0.0),         s.value("z", 0.0),
+                s.value("yaw_deg", 0.0), s.value("pitch_deg", 0.0), s.value("roll_deg", 0.0)};
+        return true;
+    }
+    return false;
+}
+
+eval::ZoneScoreParams zone_params(const EvalOptions& o) {
+    eval::ZoneScoreParams p;
+    p.tracks_in_site = site_from_version(o.tracks, p.pose);
+    if (p.tracks_in_site || o.site.empty()) return p;
+    if (o.site.size() != 3 && o.site.size() != 4 && o.site.size() != 6)
+        throw CliError(Problem::BadArgument, "--site", "expected X,Y,Z[,YAW[,PITCH,ROLL]]");
+    p.pose.x = o.site[0];
+    p.pose.y = o.site[1];
+    p.pose.z = o.site[2];
+    if (o.site.size() > 3) p.pose.yaw_deg = o.site[3];
+    if (o.site.size() > 4) p.pose.pitch_deg = o.site[4], p.pose.roll_deg = o.site[5];
+    return p;
+}
+
+zones::ZoneSet zones_of(const std::string& path) {
+    require_file(path);
+    try {
+        return zones::load_zones(path);
+    } catch (const zones::ZoneFileError& e) {
+        throw CliError(Problem::BadInput, path, e.what());
+    }
+}
 
 // A scorer must never report perfect results for missing input: a tracks file must hold TRACKS
 // lines, and some of them must be frames of the truth.
@@ -54,7 +100,19 @@ int run_eval(const EvalOptions& o) {
         const eval::Metrics m = eval::score(truth, tracks, p);
         check_inputs(o, truth, tracks, m);
         if (!o.events.empty()) write_events(o.events, m);
-        std::cout << (o.json ? eval::metrics_json(m) + "\n" : eval::metrics_text(m));
+        if (o.zones.empty()) {
+            std::cout << (o.json ? eval::metrics_json(m) + "\n" : eval::metrics_text(m));
+            return kExitOk;
+        }
+        const eval::ZoneMetrics zm =
+            eval::score_zones(zones_of(o.zones), truth, tracks, zone_params(o));
+        if (o.json) {
+            auto j = nlohmann::ordered_json::parse(eval::metrics_json(m));
+            j["zones"] = nlohmann::ordered_json::parse(eval::zone_metrics_json(zm));
+            std::cout << j.dump() << "\n";
+        } else {
+            std::cout << eval::metrics_text(m) << eval::zone_metrics_text(zm);
+        }
         return kExitOk;
     } catch (const std::exception&) {
         return report_current("eval", std::current_exception(), o.tracks);
@@ -86,6 +144,14 @@ void add_eval(CLI::App& app, int& exit_code) {
                   "and precision by range (JSON key \"breakdown\"; see eval/breakdown.h)");
     cmd->add_option("--events", o->events,
                     "Write every FP, FN, ID switch and loss as JSON lines to this file");
+    cmd->add_option("--zones", o->zones,
+                    "Also score zone counting: this zones file's events from the tracks against "
+                    "those from the truth (docs/zones.md)");
+    cmd->add_option("--site", o->site,
+                    "With --zones: the sensor's pose X,Y,Z[,YAW[,PITCH,ROLL]] (m, degrees) for "
+                    "sensor-frame tracks; a daemon's site-frame tracks file carries its own")
+        ->delimiter(',')
+        ->expected(3, 6);
     cmd->callback([o, &exit_code] { exit_code = run_eval(*o); });
 }
 
