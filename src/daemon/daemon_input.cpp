@@ -33,6 +33,7 @@ uint64_t host_ns() {
 
 void Daemon::State::start_input() {
     batcher = std::make_unique<ouster::ScanBatcher>(info);
+    imu_format = ouster::make_imu_format(info);
     batcher_generation = info_generation;
     last_packet_ns = steady_ns();
     if (!options.replay_path.empty()) {
@@ -52,10 +53,10 @@ void Daemon::State::start_input() {
     const bool shared_port =
         config.sensor.lidar_port != 0 && config.sensor.lidar_port == config.sensor.imu_port;
     try {
-        // One socket when both streams share a port: 48-byte datagrams are IMU packets.
+        // One socket when both streams share a port: datagrams of the IMU size are IMU packets.
         lidar_rx = std::make_unique<io::UdpReceiver>(
             io_in, o, [this, shared_port](const uint8_t* d, size_t n, uint64_t t) {
-                if (shared_port && n == ouster::kImuPacketSize)
+                if (shared_port && n == imu_format.packet_size)
                     on_imu(d, n);
                 else
                     on_lidar(d, n, t);
@@ -92,14 +93,16 @@ void Daemon::State::start_input() {
 }
 
 void Daemon::State::on_imu(const uint8_t* data, size_t size) {
-    const bool ok = ouster::imu_packet_plausible(data, size);
-    const auto sample = ok ? ouster::parse_imu_packet(data, size) : std::nullopt;
+    const bool ok = ouster::imu_packet_plausible(imu_format, data, size) &&
+                    ouster::parse_imu_samples(imu_format, data, size, imu_scratch);
     std::lock_guard<std::mutex> lock(input_mutex);
-    ++(sample ? input.imu_packets : input.imu_bad);
-    if (!sample) return;
-    if (imu_samples.size() >= 512)  // a stalled worker: keep the newest second of samples
-        imu_samples.erase(imu_samples.begin(), imu_samples.begin() + 256);
-    imu_samples.push_back(*sample);
+    ++(ok ? input.imu_packets : input.imu_bad);
+    if (!ok) return;
+    for (const ouster::ImuSample& sample : imu_scratch) {
+        if (imu_samples.size() >= 512)  // a stalled worker: keep the newest second of samples
+            imu_samples.erase(imu_samples.begin(), imu_samples.begin() + 256);
+        imu_samples.push_back(sample);
+    }
 }
 
 void Daemon::State::on_lidar(const uint8_t* data, size_t size, uint64_t rx_ns) {
@@ -204,6 +207,7 @@ void Daemon::State::replace_batcher(const ouster::SensorInfo& fresh) {
         batcher_base = input.batcher;
     }
     batcher = std::make_unique<ouster::ScanBatcher>(fresh);
+    imu_format = ouster::make_imu_format(fresh);
     mode_check.seen_bad_ids = 0;  // the new batcher counts from zero
     mode_check.seen_wide = 0;
     mode_check.narrow_run = 0;
@@ -258,7 +262,7 @@ void Daemon::State::replay_loop() {
                                (d.dst_port != info.udp_port_imu && d.payload.size() == lidar_size);
             if (lidar)
                 on_lidar(d.payload.data(), d.payload.size(), host_ns());
-            else if (d.payload.size() == ouster::kImuPacketSize)
+            else if (d.payload.size() == imu_format.packet_size)
                 on_imu(d.payload.data(), d.payload.size());
         }
         if (batcher->flush(scratch)) {

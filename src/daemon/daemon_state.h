@@ -69,6 +69,8 @@ struct Daemon::State {
     std::unique_ptr<ouster::ScanBatcher> batcher;
     uint64_t batcher_generation = 0;
     ouster::LidarScan scratch;
+    ouster::ImuFormat imu_format;                // IMU packets of the batcher's metadata
+    std::vector<ouster::ImuSample> imu_scratch;  // one packet's samples (input thread)
     uint64_t seen_wrong_size = 0, seen_init_changes = 0;
     bool mismatch_reported = false;
     ouster::ModeCheck mode_check;  // lidar mode of the stream vs the metadata (mode_check.h)

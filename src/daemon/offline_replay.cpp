@@ -185,6 +185,8 @@ ReplayStats run_offline_replay(const ReplayOptions& o, const ReplaySink& sink,
     ReplayStats& st = replayer.stats();
     const int lidar_port = o.lidar_port > 0 ? o.lidar_port : info.udp_port_lidar;
     const size_t lidar_size = batcher.format().lidar_packet_size;
+    const ouster::ImuFormat imu_format = ouster::make_imu_format(info);
+    std::vector<ouster::ImuSample> imu;
 
     io::UdpDatagram d;
     ouster::LidarScan scan;
@@ -200,9 +202,9 @@ ReplayStats run_offline_replay(const ReplayOptions& o, const ReplaySink& sink,
                                          d.payload.size() == lidar_size);
         if (!lidar) {
             ++st.other_packets;
-            if (d.dst_port == info.udp_port_imu)
-                if (const auto imu = ouster::parse_imu_packet(d.payload.data(), d.payload.size()))
-                    replayer.add_imu(*imu);
+            if (d.dst_port == info.udp_port_imu &&
+                ouster::parse_imu_samples(imu_format, d.payload.data(), d.payload.size(), imu))
+                for (const ouster::ImuSample& s : imu) replayer.add_imu(s);
             continue;
         }
         ++st.lidar_packets;

@@ -25,6 +25,8 @@ CaptureStats decode_capture(const std::string& path, const ouster::SensorInfo& i
     UdpDatagram d;
     ouster::LidarScan scan;
     ouster::ModeCheck mode;
+    const ouster::ImuFormat imu_format = ouster::make_imu_format(info);
+    std::vector<ouster::ImuSample> imu;
     bool go = true;
     auto deliver = [&](const ouster::LidarScan& s) {
         const ouster::ModeVerdict v = ouster::check_mode(mode, s, batcher.counters(), info);
@@ -39,13 +41,14 @@ CaptureStats decode_capture(const std::string& path, const ouster::SensorInfo& i
     while (go && reader.next(d)) {
         const bool to_lidar = d.dst_port == lidar_port;
         const bool to_imu = d.dst_port == imu_port;
-        // One port for both streams (a supported sensor setting): IMU packets are the 48-byte ones.
-        const bool is_imu = to_imu && (!to_lidar || d.payload.size() == ouster::kImuPacketSize);
+        // One port for both streams (a supported sensor setting): IMU packets are those of the
+        // IMU profile's size.
+        const bool is_imu = to_imu && (!to_lidar || d.payload.size() == imu_format.packet_size);
         if (is_imu) {
             ++st.imu_datagrams;
-            if (cb.on_imu)
-                if (auto s = ouster::parse_imu_packet(d.payload.data(), d.payload.size()))
-                    cb.on_imu(d, *s);
+            if (cb.on_imu &&
+                ouster::parse_imu_samples(imu_format, d.payload.data(), d.payload.size(), imu))
+                for (const ouster::ImuSample& s : imu) cb.on_imu(d, s);
             continue;
         }
         if (!to_lidar) {

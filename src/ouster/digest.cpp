@@ -4,7 +4,6 @@
 #include <openssl/evp.h>
 
 #include <boost/endian/conversion.hpp>
-
 #include <cstring>
 #include <stdexcept>
 
@@ -51,7 +50,9 @@ int raw_words(LidarProfile p) { return channel_layout(p).raw_words; }
 // Bytes per value of each field in the digest (the smallest unsigned type holding its bits).
 size_t field_bytes(const std::string& f) {
     if (f == "RANGE" || f == "RANGE2" || f.rfind("RAW32_WORD", 0) == 0) return 4;
-    if (f == "SIGNAL" || f == "SIGNAL2" || f == "NEAR_IR") return 2;
+    if (f == "SIGNAL" || f == "SIGNAL2" || f == "NEAR_IR" || f == "ZONE_MASK" || f == "R" ||
+        f == "G" || f == "B")
+        return 2;
     return 1;
 }
 
@@ -68,37 +69,45 @@ std::string md5_of(const std::vector<T>& v) {
 
 }  // namespace
 
+// The SDK's field names in its digest order, each with where the layout keeps it.
+struct NamedField {
+    const char* name;
+    FieldLayout ChannelLayout::*member;
+    bool in_scan;    // a LidarScan image the SDK's frame digest covers (FLAGS is not)
+    bool in_packet;  // WINDOW is newer than the SDK release that made the reference digests
+};
+constexpr NamedField kNamedFields[] = {
+    {"RANGE", &ChannelLayout::range, true, true},
+    {"RANGE2", &ChannelLayout::range2, true, true},
+    {"SIGNAL", &ChannelLayout::signal, true, true},
+    {"SIGNAL2", &ChannelLayout::signal2, true, true},
+    {"REFLECTIVITY", &ChannelLayout::reflectivity, true, true},
+    {"REFLECTIVITY2", &ChannelLayout::reflectivity2, true, true},
+    {"NEAR_IR", &ChannelLayout::near_ir, true, true},
+    {"FLAGS", &ChannelLayout::flags, false, true},
+    {"FLAGS2", &ChannelLayout::flags2, false, true},
+    {"WINDOW", &ChannelLayout::window, false, false},
+    {"ZONE_MASK", &ChannelLayout::zone_mask, false, true},
+    {"R", &ChannelLayout::red, false, true},
+    {"G", &ChannelLayout::green, false, true},
+    {"B", &ChannelLayout::blue, false, true},
+};
+
 std::vector<std::string> packet_field_names(LidarProfile p) {
+    const ChannelLayout& l = channel_layout(p);
     std::vector<std::string> f;
-    switch (p) {
-        case LidarProfile::Legacy:
-        case LidarProfile::RNG19_RFL8_SIG16_NIR16:
-            f = {"RANGE", "SIGNAL", "REFLECTIVITY", "NEAR_IR", "FLAGS"};
-            break;
-        case LidarProfile::RNG15_RFL8_NIR8:
-            f = {"RANGE", "REFLECTIVITY", "NEAR_IR", "FLAGS"};
-            break;
-        case LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL:
-            f = {"RANGE",         "RANGE2",  "SIGNAL", "SIGNAL2", "REFLECTIVITY",
-                 "REFLECTIVITY2", "NEAR_IR", "FLAGS",  "FLAGS2"};
-            break;
-    }
+    for (const NamedField& n : kNamedFields)
+        if (n.in_packet && (l.*n.member).bytes > 0) f.push_back(n.name);
     for (int i = 1; i <= raw_words(p); ++i) f.push_back("RAW32_WORD" + std::to_string(i));
     return f;
 }
 
 std::vector<std::string> scan_field_names(LidarProfile p) {
-    switch (p) {
-        case LidarProfile::Legacy:
-        case LidarProfile::RNG19_RFL8_SIG16_NIR16:
-            return {"RANGE", "SIGNAL", "REFLECTIVITY", "NEAR_IR"};
-        case LidarProfile::RNG15_RFL8_NIR8:
-            return {"RANGE", "REFLECTIVITY", "NEAR_IR"};
-        case LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL:
-            return {"RANGE",        "RANGE2",        "SIGNAL", "SIGNAL2",
-                    "REFLECTIVITY", "REFLECTIVITY2", "NEAR_IR"};
-    }
-    return {};
+    const ChannelLayout& l = channel_layout(p);
+    std::vector<std::string> f;
+    for (const NamedField& n : kNamedFields)
+        if (n.in_scan && (l.*n.member).bytes > 0) f.push_back(n.name);
+    return f;
 }
 
 uint32_t pixel_field(LidarProfile p, const std::string& f, const uint8_t* px) {

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "persontrack/ouster/packet_format.h"
+
 namespace persontrack::ouster {
 
 namespace {
@@ -95,11 +97,25 @@ Mat4 mat4(const Field& f) {
 
 LidarProfile lidar_profile(const Field& f) {
     const std::string s = text(f);
-    for (LidarProfile p :
-         {LidarProfile::Legacy, LidarProfile::RNG19_RFL8_SIG16_NIR16, LidarProfile::RNG15_RFL8_NIR8,
-          LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL})
-        if (s == to_string(p)) return p;
+    for (const ProfileSpec& spec : kProfiles)
+        if (s == spec.name) return spec.profile;
+    if (s == "OFF") fail(f.name, "is OFF: the sensor sends no lidar data to track persons in");
     fail(f.name, "names an unsupported lidar profile \"" + s + "\"");
+}
+
+ImuProfile imu_profile(const Field& f) {
+    const std::string s = text(f);
+    for (ImuProfile p : {ImuProfile::Legacy, ImuProfile::Accel32Gyro32Nmea})
+        if (s == to_string(p)) return p;
+    // OFF (no IMU packets) or a future profile: lidar data decodes all the same.
+    return ImuProfile::Legacy;
+}
+
+HeaderType header_type(const Field& f) {
+    const std::string s = text(f);
+    if (s == "STANDARD") return HeaderType::Standard;
+    if (s == "FUSA") return HeaderType::Fusa;
+    fail(f.name, "must be STANDARD or FUSA, not \"" + s + "\"");
 }
 
 // The SDK's default_lidar_origin_to_beam_origin(prod_line).
@@ -245,7 +261,17 @@ void read_udp(const Sections& s, SensorInfo& info) {
                        {s.cp, "config_params.udp_profile_imu"},
                        {s.r, "udp_profile_imu"}});
         f.value)
-        info.udp_profile_imu = text(f) == "LEGACY" ? ImuProfile::Legacy : ImuProfile::Other;
+        info.udp_profile_imu = imu_profile(f);
+    // FW 3.2 names the header layout; before, only the FUSA profile had the FUSA header (SDK).
+    info.header_type = default_header_type(info.udp_profile_lidar);
+    if (auto f = find({{s.fmt, s.fp + "header_type"}, {s.cp, "config_params.header_type"}});
+        f.value)
+        info.header_type = header_type(f);
+    const json* imu_fmt = member(s.r, "imu_data_format");
+    if (auto f = find({{imu_fmt, "imu_data_format.imu_measurements_per_packet"}}); f.value)
+        info.imu_measurements_per_packet = integer(f);
+    if (info.imu_measurements_per_packet < 1 || info.imu_measurements_per_packet > 255)
+        fail("imu_data_format.imu_measurements_per_packet", "must be in [1, 255]");
     if (auto f = find({{s.cp, "config_params.udp_port_lidar"}, {s.r, "udp_port_lidar"}}); f.value)
         info.udp_port_lidar = integer(f);
     if (auto f = find({{s.cp, "config_params.udp_port_imu"}, {s.r, "udp_port_imu"}}); f.value)

@@ -174,7 +174,9 @@ PacketReject check_lidar_packet(const PacketFormat& pf, double period_ns, const 
     if (!status_ok(pf, c)) return PacketReject::Status;
     if (!ids_ok(c, out.first_id)) return PacketReject::MeasurementId;
     out.frame_id = hdr.frame_id;
-    if (legacy && !frame_ids_ok(c, out.frame_id)) return PacketReject::FrameId;
+    uint16_t legacy_frame = 0;
+    if (legacy && !frame_ids_ok(c, legacy_frame)) return PacketReject::FrameId;
+    if (legacy) out.frame_id = legacy_frame;
     out.init_id = hdr.init_id;
     out.any_valid = first_valid(c) >= 0;
     const int enc_w = legacy ? encoder_width(c, pf.columns_per_frame) : pf.columns_per_frame;

@@ -13,21 +13,9 @@ inline uint16_t le16(const uint8_t* p) { return boost::endian::load_little_u16(p
 inline uint32_t le32(const uint8_t* p) { return boost::endian::load_little_u32(p); }
 inline uint64_t le64(const uint8_t* p) { return boost::endian::load_little_u64(p); }
 
-size_t channel_size(LidarProfile profile) {
-    switch (profile) {
-        case LidarProfile::Legacy:
-            return 12;
-        case LidarProfile::RNG19_RFL8_SIG16_NIR16:
-            return 12;
-        case LidarProfile::RNG15_RFL8_NIR8:
-            return 4;
-        case LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL:
-            return 16;
-    }
-    return 12;
-}
-
 }  // namespace
+
+const char* to_string(LidarProfile profile) { return profile_spec(profile).name; }
 
 const FieldLayout* field_by_name(const ChannelLayout& l, const std::string& name) {
     static const std::pair<const char*, FieldLayout ChannelLayout::*> names[] = {
@@ -39,14 +27,30 @@ const FieldLayout* field_by_name(const ChannelLayout& l, const std::string& name
         {"REFLECTIVITY2", &ChannelLayout::reflectivity2},
         {"NEAR_IR", &ChannelLayout::near_ir},
         {"FLAGS", &ChannelLayout::flags},
-        {"FLAGS2", &ChannelLayout::flags2}};
+        {"FLAGS2", &ChannelLayout::flags2},
+        {"WINDOW", &ChannelLayout::window},
+        {"ZONE_MASK", &ChannelLayout::zone_mask},
+        {"R", &ChannelLayout::red},
+        {"G", &ChannelLayout::green},
+        {"B", &ChannelLayout::blue}};
     for (const auto& [n, member] : names)
         if (name == n) return &(l.*member);
     return nullptr;
 }
 
+HeaderType default_header_type(LidarProfile profile) {
+    return profile == LidarProfile::FUSA_RNG15_RFL8_NIR8_DUAL ? HeaderType::Fusa
+                                                              : HeaderType::Standard;
+}
+
 PacketFormat make_packet_format(LidarProfile profile, int pixels_per_column, int columns_per_packet,
                                 int columns_per_frame) {
+    return make_packet_format(profile, pixels_per_column, columns_per_packet, columns_per_frame,
+                              default_header_type(profile));
+}
+
+PacketFormat make_packet_format(LidarProfile profile, int pixels_per_column, int columns_per_packet,
+                                int columns_per_frame, HeaderType header) {
     PacketFormat pf;
     pf.profile = profile;
     pf.pixels_per_column = pixels_per_column;
@@ -55,30 +59,30 @@ PacketFormat make_packet_format(LidarProfile profile, int pixels_per_column, int
     const bool legacy = profile == LidarProfile::Legacy;
     pf.packet_header_size = legacy ? 0 : 32;
     pf.col_header_size = legacy ? 16 : 12;
-    pf.channel_data_size = channel_size(profile);
+    pf.channel_data_size = profile_spec(profile).channel_bytes;
     pf.col_footer_size = legacy ? 4 : 0;
     pf.packet_footer_size = legacy ? 0 : 32;
     pf.col_size =
         pf.col_header_size + pf.channel_data_size * size_t(pixels_per_column) + pf.col_footer_size;
     pf.lidar_packet_size =
         pf.packet_header_size + pf.col_size * size_t(columns_per_packet) + pf.packet_footer_size;
-    pf.dual = profile == LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL;
+    pf.dual = channel_layout(profile).dual();
+    pf.header = legacy ? HeaderType::Standard : header;
     return pf;
 }
 
 PacketFormat make_packet_format(const SensorInfo& info) {
     return make_packet_format(info.udp_profile_lidar, info.pixels_per_column,
-                              info.columns_per_packet, info.columns_per_frame);
+                              info.columns_per_packet, info.columns_per_frame, info.header_type);
 }
 
 bool profile_for_packet_size(size_t size, int pixels_per_column, int columns_per_packet,
                              LidarProfile& out) {
-    for (LidarProfile p :
-         {LidarProfile::Legacy, LidarProfile::RNG19_RFL8_SIG16_NIR16, LidarProfile::RNG15_RFL8_NIR8,
-          LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL}) {
-        if (make_packet_format(p, pixels_per_column, columns_per_packet, 0).lidar_packet_size ==
-            size) {
-            out = p;
+    // Several profiles share a block size (the first listed, the oldest, is named).
+    for (const ProfileSpec& spec : kProfiles) {
+        if (make_packet_format(spec.profile, pixels_per_column, columns_per_packet, 0)
+                .lidar_packet_size == size) {
+            out = spec.profile;
             return true;
         }
     }
@@ -88,11 +92,19 @@ bool profile_for_packet_size(size_t size, int pixels_per_column, int columns_per
 LidarPacketHeader read_packet_header(const PacketFormat& pf, const uint8_t* packet) {
     LidarPacketHeader h;
     if (pf.profile == LidarProfile::Legacy) return h;
-    h.packet_type = le16(packet + 0);
-    h.frame_id = le16(packet + 2);
-    h.init_id = le32(packet + 4) & 0x00ffffffu;
-    h.prod_sn = le64(packet + 7) & 0x000000ffffffffffull;
-    h.alert_flags = packet[12];
+    if (pf.header == HeaderType::Fusa) {  // the SDK's FUSA field_info offsets
+        h.packet_type = packet[0];
+        h.init_id = le32(packet + 0) >> 8;
+        h.frame_id = le32(packet + 4);
+        h.alert_flags = packet[8];
+        h.prod_sn = le64(packet + 11) & 0x000000ffffffffffull;
+    } else {
+        h.packet_type = le16(packet + 0);
+        h.frame_id = le16(packet + 2);
+        h.init_id = le32(packet + 4) & 0x00ffffffu;
+        h.prod_sn = le64(packet + 7) & 0x000000ffffffffffull;
+        h.alert_flags = packet[12];
+    }
     h.countdown_thermal_shutdown = packet[16];
     h.countdown_shot_limiting = packet[17];
     h.thermal_shutdown = packet[18] & 0x0f;
@@ -106,9 +118,7 @@ const uint8_t* nth_col(const PacketFormat& pf, int n, const uint8_t* packet) {
 
 uint64_t col_timestamp(const PacketFormat&, const uint8_t* col) { return le64(col); }
 
-uint16_t col_measurement_id(const PacketFormat&, const uint8_t* col) {
-    return le16(col + 8);
-}
+uint16_t col_measurement_id(const PacketFormat&, const uint8_t* col) { return le16(col + 8); }
 
 uint32_t col_status(const PacketFormat& pf, const uint8_t* col) {
     if (pf.profile == LidarProfile::Legacy) return le32(col + pf.col_size - 4);

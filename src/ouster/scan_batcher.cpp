@@ -3,9 +3,12 @@
 #include "persontrack/ouster/scan_batcher.h"
 
 #include <algorithm>
+#include <array>
 #include <boost/endian/conversion.hpp>
 #include <cstring>
+#include <iterator>
 #include <type_traits>
+#include <utility>
 
 namespace persontrack::ouster {
 
@@ -41,11 +44,12 @@ Row row_at(LidarScan& s, size_t i) {
 }
 
 // A field through the profile's layout table; the layout is a compile-time constant, so this
-// folds into the same loads and masks as hand-written code.
+// folds into the same loads and masks as hand-written code. 0 when the profile has no such field.
 template <LidarProfile P, FieldLayout ChannelLayout::*M>
 inline uint32_t field(const uint8_t* p) {
     constexpr FieldLayout F = channel_layout(P).*M;
-    static_assert(F.bytes == 1 || F.bytes == 2 || F.bytes == 4, "a field of the profile");
+    static_assert(F.bytes <= 2 || F.bytes == 4, "a field of the profile");
+    if constexpr (F.bytes == 0) return 0;
     const uint32_t v = F.bytes == 4   ? load32(p + F.offset)
                        : F.bytes == 2 ? load16(p + F.offset)
                                       : p[F.offset];
@@ -61,12 +65,9 @@ inline void decode_px(const uint8_t* p, const Row& r, int x) {
     r.range[x] = field<P, &L::range>(p);
     r.flags[x] = uint8_t(field<P, &L::flags>(p));
     r.refl[x] = uint8_t(field<P, &L::reflectivity>(p));
-    r.nir[x] = uint16_t(field<P, &L::near_ir>(p));
-    if constexpr (layout.signal.bytes > 0)
-        r.signal[x] = uint16_t(field<P, &L::signal>(p));
-    else
-        r.signal[x] = 0;
-    if constexpr (layout.range2.bytes > 0) {
+    r.nir[x] = uint16_t(field<P, &L::near_ir>(p));  // 0 in profiles without NEAR_IR
+    r.signal[x] = uint16_t(field<P, &L::signal>(p));
+    if constexpr (layout.dual()) {
         r.range2[x] = field<P, &L::range2>(p);
         r.flags2[x] = uint8_t(field<P, &L::flags2>(p));
         r.refl2[x] = uint8_t(field<P, &L::reflectivity2>(p));
@@ -96,28 +97,29 @@ void decode_column(const PacketFormat& pf, const uint8_t* col, LidarScan& s, int
 
 using BlockFn = void (*)(const PacketFormat&, const uint8_t*, LidarScan&, int);
 
-// pick(std::integral_constant<LidarProfile, P>) for the runtime profile p: the one place that
-// turns a profile into a decoder folded at compile time.
-template <typename Pick>
-BlockFn for_profile(LidarProfile p, Pick pick) {
-    using L = LidarProfile;
-    switch (p) {
-        case L::Legacy:
-            break;
-        case L::RNG19_RFL8_SIG16_NIR16:
-            return pick(std::integral_constant<L, L::RNG19_RFL8_SIG16_NIR16>{});
-        case L::RNG15_RFL8_NIR8:
-            return pick(std::integral_constant<L, L::RNG15_RFL8_NIR8>{});
-        case L::RNG19_RFL8_SIG16_NIR16_DUAL:
-            return pick(std::integral_constant<L, L::RNG19_RFL8_SIG16_NIR16_DUAL>{});
-    }
-    return pick(std::integral_constant<L, L::Legacy>{});
+// One instance of each decoder per row of kProfiles, found by the profile at run time.
+template <size_t... I>
+constexpr std::array<BlockFn, sizeof...(I)> block_fns(std::index_sequence<I...>) {
+    return {decode_block<kProfiles[I].profile>...};
+}
+template <size_t... I>
+constexpr std::array<BlockFn, sizeof...(I)> column_fns(std::index_sequence<I...>) {
+    return {decode_column<kProfiles[I].profile>...};
+}
+constexpr size_t kProfileCount = std::size(kProfiles);
+
+size_t profile_index(LidarProfile p) {
+    for (size_t i = 0; i < kProfileCount; ++i)
+        if (kProfiles[i].profile == p) return i;
+    return 0;
 }
 BlockFn block_fn(LidarProfile p) {
-    return for_profile(p, [](auto k) -> BlockFn { return decode_block<decltype(k)::value>; });
+    static constexpr auto fns = block_fns(std::make_index_sequence<kProfileCount>{});
+    return fns[profile_index(p)];
 }
 BlockFn column_fn(LidarProfile p) {
-    return for_profile(p, [](auto k) -> BlockFn { return decode_column<decltype(k)::value>; });
+    static constexpr auto fns = column_fns(std::make_index_sequence<kProfileCount>{});
+    return fns[profile_index(p)];
 }
 
 template <typename T>
@@ -192,7 +194,7 @@ ScanBatcher::ScanBatcher(const SensorInfo& info)
     last_expected_col_ = std::max(c1, 0);
 }
 
-void ScanBatcher::start(Slot& slot, uint16_t frame_id, const LidarPacketHeader& hdr) {
+void ScanBatcher::start(Slot& slot, uint32_t frame_id, const LidarPacketHeader& hdr) {
     LidarScan& s = slot.scan;
     const int w = pf_.columns_per_frame, h = pf_.pixels_per_column;
     const size_t n = size_t(w) * h;
@@ -416,7 +418,7 @@ void ScanBatcher::accept(const uint8_t* packet, const PacketSummary& sum) {
     // Counted before the late check: a wider mode's second half comes after its scan is done.
     if (sum.first_id >= pf_.columns_per_frame) ++counters_.wide_packets;
     const LidarPacketHeader hdr = read_packet_header(pf_, packet);
-    const uint16_t frame = sum.frame_id;
+    const uint32_t frame = sum.frame_id;
     if (!slot_[0].active) {
         if (emitted_any_ && int16_t(uint16_t(frame - last_emitted_frame_)) <= 0) {
             ++counters_.late_packets;
@@ -463,8 +465,9 @@ bool ScanBatcher::flush(LidarScan& out) {
         return out_taken_;
     }
     const bool last = !slot_[1].active;
-    if (last && s.state[size_t(last_expected_col_)] == 0) {
-        // The capture stopped inside this scan: not a loss, and not a scan worth emitting.
+    if (last && s.state[size_t(last_expected_col_)] == 0 && emitted_any_) {
+        // The capture stopped inside this scan: not a loss, and not a scan worth emitting (a
+        // capture shorter than one scan still gives its one partial scan, as the SDK does).
         ++counters_.unfinished_at_end;
         s.active = false;
         out_ = nullptr;

@@ -25,6 +25,51 @@ void store(uint8_t* p, T v) {
     std::memcpy(p, &v, sizeof v);
 }
 
+// Writes value into a pixel block at the SDK's bit position (field_info(bit_start, bit_size,
+// upshift)), independently of the decoder's FieldLayout table; bit_size 0: not in the profile.
+struct Bits {
+    int start = 0, size = 0, upshift = 0;
+};
+inline void put_bits(uint8_t* px, Bits b, uint32_t value) {
+    if (b.size == 0) return;
+    const uint64_t v = (uint64_t(value) >> b.upshift) & ((uint64_t(1) << b.size) - 1);
+    for (int i = 0; i < b.size; ++i) {
+        const int bit = b.start + i;
+        if ((v >> i) & 1) px[bit / 8] |= uint8_t(1u << (bit % 8));
+    }
+}
+
+// Where the SDK (ouster_core parsing.cpp) puts each field of the FW 3.x profiles.
+struct SdkBits {
+    Bits range, flags, refl, signal, nir, range2, flags2, refl2, signal2;
+};
+inline SdkBits sdk_bits(LidarProfile p) {
+    switch (p) {
+        case LidarProfile::FIVE_WORD_PIXEL:
+            return {{0, 19},  {19, 5}, {24, 8}, {64, 16}, {96, 16},
+                    {32, 19}, {51, 5}, {56, 8}, {80, 16}};
+        case LidarProfile::FUSA_RNG15_RFL8_NIR8_DUAL:
+        case LidarProfile::RNG15_RFL8_NIR8_DUAL:
+            return {{0, 15, 3},  {15, 1}, {16, 8}, {}, {24, 8, 4},
+                    {32, 15, 3}, {47, 1}, {48, 8}, {}};
+        case LidarProfile::RNG15_RFL8_NIR8_ZONE16:
+            return {{0, 15, 3}, {15, 1}, {16, 8}, {}, {24, 8, 4}, {}, {}, {}, {}};
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16_ZONE16:
+            return {{0, 19}, {19, 5}, {32, 8}, {48, 16}, {64, 16}, {}, {}, {}, {}};
+        case LidarProfile::RNG15_RFL8_WIN8:
+            return {{0, 15, 3}, {15, 1}, {16, 8}, {}, {}, {}, {}, {}, {}};
+        case LidarProfile::RNG19_RFL8_SIG16_ZONE16_DUAL:
+            return {{0, 19}, {19, 5}, {24, 8}, {64, 16}, {}, {32, 19}, {51, 5}, {56, 8}, {80, 16}};
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16_RGB16:
+            return {{0, 19}, {19, 5}, {24, 8}, {32, 16}, {48, 16}, {}, {}, {}, {}};
+        case LidarProfile::RNG19_RFL8_SIG16_NIR16_RGB16_DUAL:
+            return {{0, 19},  {19, 5}, {24, 8}, {64, 16}, {96, 16},
+                    {32, 19}, {51, 5}, {56, 8}, {80, 16}};
+        default:
+            return {};
+    }
+}
+
 struct PacketSpec {
     uint16_t frame_id = 0;
     int first_col = 0;  // measurement id of column 0
@@ -45,11 +90,15 @@ inline uint64_t column_time(const PacketFormat& pf, const PacketSpec& s, int m) 
 inline std::vector<uint8_t> build_packet(const PacketFormat& pf, const PacketSpec& s) {
     std::vector<uint8_t> b(pf.lidar_packet_size, 0);
     const bool legacy = pf.profile == LidarProfile::Legacy;
-    if (!legacy) {
+    const uint64_t sn = 992137000142ull;
+    if (!legacy && pf.header == persontrack::ouster::HeaderType::Fusa) {
+        store<uint32_t>(&b[0], 1u | (s.init_id << 8));  // u8 type, u24 init_id
+        store<uint32_t>(&b[4], s.frame_id);
+        std::memcpy(&b[11], &sn, 5);
+    } else if (!legacy) {
         store<uint16_t>(&b[0], 1);
         store<uint16_t>(&b[2], s.frame_id);
         store<uint32_t>(&b[4], s.init_id & 0xffffff);
-        const uint64_t sn = 992137000142ull;
         std::memcpy(&b[7], &sn, 5);
     }
     for (int i = 0; i < pf.columns_per_packet; ++i) {
@@ -95,6 +144,16 @@ inline std::vector<uint8_t> build_packet(const PacketFormat& pf, const PacketSpe
                     store<uint16_t>(p + 10, uint16_t(test_signal(r, m) + 1));
                     store<uint16_t>(p + 12, test_nir(r, m));
                     break;
+                default: {  // FW 3.x profiles: second return as the DUAL case above
+                    const SdkBits f = sdk_bits(pf.profile);
+                    put_bits(p, f.range, range);
+                    put_bits(p, f.refl, test_refl(r, m));
+                    put_bits(p, f.signal, test_signal(r, m));
+                    put_bits(p, f.nir, test_nir(r, m));
+                    put_bits(p, f.range2, (range / 2) & ~7u);
+                    put_bits(p, f.refl2, uint8_t(test_refl(r, m) + 1));
+                    put_bits(p, f.signal2, uint16_t(test_signal(r, m) + 1));
+                }
             }
         }
     }

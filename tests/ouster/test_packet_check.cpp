@@ -21,6 +21,7 @@ namespace {
 SensorInfo sensor(LidarProfile p, int w = 512) {
     SensorInfo info;
     info.udp_profile_lidar = p;
+    info.header_type = default_header_type(p);
     info.pixels_per_column = 16;
     info.columns_per_frame = w;
     info.columns_per_packet = 16;
@@ -42,9 +43,12 @@ uint8_t* col(const PacketFormat& pf, std::vector<uint8_t>& p, int n) {
     return p.data() + pf.packet_header_size + size_t(n) * pf.col_size;
 }
 
-const LidarProfile kProfiles[] = {LidarProfile::Legacy, LidarProfile::RNG19_RFL8_SIG16_NIR16,
-                                  LidarProfile::RNG15_RFL8_NIR8,
-                                  LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL};
+// Every profile of the current SDK (packet_format.h's table).
+std::vector<LidarProfile> all_profiles() {
+    std::vector<LidarProfile> out;
+    for (const ProfileSpec& spec : kProfiles) out.push_back(spec.profile);
+    return out;
+}
 
 std::vector<std::vector<uint8_t>> frame(const PacketFormat& pf, uint16_t id, uint32_t init = 7) {
     std::vector<std::vector<uint8_t>> out;
@@ -61,7 +65,7 @@ std::vector<std::vector<uint8_t>> frame(const PacketFormat& pf, uint16_t id, uin
 }  // namespace
 
 TEST_CASE("real-looking packets of every profile pass the structural check", "[packet_check]") {
-    for (LidarProfile p : kProfiles) {
+    for (LidarProfile p : all_profiles()) {
         INFO(to_string(p));
         const SensorInfo info = sensor(p);
         const PacketFormat pf = make_packet_format(info);
@@ -150,7 +154,7 @@ TEST_CASE("a sensor in another lidar mode passes as such, not as junk", "[packet
 
 TEST_CASE("random datagrams of the sensor's size are rejected by every profile", "[packet_check]") {
     std::mt19937 rng(3);
-    for (LidarProfile p : kProfiles) {
+    for (LidarProfile p : all_profiles()) {
         const SensorInfo info = sensor(p);
         std::vector<uint8_t> b(make_packet_format(info).lidar_packet_size);
         int passed = 0;

@@ -205,9 +205,12 @@ TEST_CASE("shot_limiting_test.pcap reports thermal and shot-limiting state") {
     }
     CHECK(lidar == 1);
     io::CaptureStats st;
-    // One packet of a 64-packet frame: accepted and CRC-checked, but not a scan to emit.
-    CHECK(scans_of(sample("shot_limiting_test.pcap"), info, &st).empty());
+    // One packet of a 64-packet frame: accepted, CRC-checked, and (the capture's only scan) given
+    // as one partial scan, as the SDK's frame source does with its one-packet captures.
+    const auto scans = scans_of(sample("shot_limiting_test.pcap"), info, &st);
+    REQUIRE(scans.size() == 1);
+    CHECK(scans[0].valid_columns == 16);
     CHECK(st.batcher.packets == 1);
     CHECK(st.batcher.crc_ok == 1);
-    CHECK(st.batcher.unfinished_at_end == 1);
+    CHECK(st.batcher.unfinished_at_end == 0);
 }

@@ -16,6 +16,7 @@ namespace {
 SensorInfo sensor(LidarProfile p, int h = 16, int w = 512) {
     SensorInfo info;
     info.udp_profile_lidar = p;
+    info.header_type = default_header_type(p);
     info.pixels_per_column = h;
     info.columns_per_frame = w;
     info.columns_per_packet = 16;
@@ -52,7 +53,8 @@ struct Feed {
     }
 };
 
-void check_pixels(const LidarScan& s, int frame, const std::vector<int>& lost_cols = {}) {
+void check_pixels(const LidarScan& s, int frame, const std::vector<int>& lost_cols = {},
+                  bool has_nir = true) {
     for (int r = 0; r < s.h; ++r)
         for (int c = 0; c < s.w; ++c) {
             const bool lost = std::count(lost_cols.begin(), lost_cols.end(), c) > 0;
@@ -64,18 +66,20 @@ void check_pixels(const LidarScan& s, int frame, const std::vector<int>& lost_co
             } else {
                 REQUIRE(s.range[i] == pt_test::test_range(frame, r, c));
                 REQUIRE(s.reflectivity[i] == pt_test::test_refl(r, c));
-                REQUIRE(s.near_ir[i] == pt_test::test_nir(r, c));
+                REQUIRE(s.near_ir[i] == (has_nir ? pt_test::test_nir(r, c) : 0));
             }
         }
 }
 
 }  // namespace
 
-// Proves each profile's channel layout round-trips through the batcher into the right pixels.
+// Proves each profile's channel layout round-trips through the batcher into the right pixels:
+// packets written at the SDK's bit positions (packet_builder.h, its own table) decode to the
+// values written, for all 13 profiles of the current SDK (FUSA with its own header).
 TEST_CASE("every profile decodes into the right pixels") {
-    for (LidarProfile p :
-         {LidarProfile::Legacy, LidarProfile::RNG19_RFL8_SIG16_NIR16, LidarProfile::RNG15_RFL8_NIR8,
-          LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL}) {
+    for (const ProfileSpec& spec : kProfiles) {
+        const LidarProfile p = spec.profile;
+        const ChannelLayout& layout = spec.layout;
         for (int h : {16, 32, 64, 128}) {
             INFO(to_string(p) << " " << h);
             const SensorInfo info = sensor(p, h, 512);
@@ -85,12 +89,18 @@ TEST_CASE("every profile decodes into the right pixels") {
             const LidarScan& s = f.scans[0];
             CHECK(s.frame_id == 10);
             CHECK(s.valid_columns == 512);
-            check_pixels(s, 10);
-            if (p != LidarProfile::RNG15_RFL8_NIR8)
+            check_pixels(s, 10, {}, layout.near_ir.bytes > 0);
+            if (layout.signal.bytes > 0)
                 CHECK(s.signal[5 * 512 + 7] == pt_test::test_signal(5, 7));
-            if (p == LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL) {
-                CHECK(s.range2[3 * 512 + 9] == pt_test::test_range(10, 3, 9) / 2);
-                CHECK(s.signal2[3 * 512 + 9] == pt_test::test_signal(3, 9) + 1);
+            else
+                CHECK(s.signal[5 * 512 + 7] == 0);
+            REQUIRE(layout.dual() == !s.range2.empty());
+            if (layout.dual()) {
+                const uint32_t r2 = pt_test::test_range(10, 3, 9) / 2;
+                CHECK(s.range2[3 * 512 + 9] ==
+                      (p == LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL ? r2 : r2 & ~7u));
+                if (layout.signal2.bytes > 0)
+                    CHECK(s.signal2[3 * 512 + 9] == pt_test::test_signal(3, 9) + 1);
                 CHECK(s.reflectivity2[3 * 512 + 9] == pt_test::test_refl(3, 9) + 1);
             }
             CHECK(s.measurement_id[100] == 100);

@@ -27,7 +27,7 @@ struct LidarScan {
     std::vector<uint32_t> status;         // bit 0: column valid
     std::vector<uint32_t> encoder_count;  // LEGACY only, else 0
 
-    uint16_t frame_id = 0;
+    uint32_t frame_id = 0;  // 16 bits, 32 with the FUSA header
     uint32_t init_id = 0;
     uint64_t prod_sn = 0;
 

@@ -30,7 +30,7 @@ const char* reject_reason_name(PacketReject r);  // "size", "status", ... (STATU
 
 // What a packet that passed says about itself, for the batcher's stream checks.
 struct PacketSummary {
-    uint16_t frame_id = 0;
+    uint32_t frame_id = 0;  // compared modulo 2^16 (FUSA ids too: frames never jump 32768)
     uint32_t init_id = 0;
     int first_id = 0;             // measurement id of column 0 (inferred if column 0 is invalid)
     bool any_valid = false;       // at least one column with status bit 0 set

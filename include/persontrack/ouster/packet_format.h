@@ -22,6 +22,7 @@ struct PacketFormat {
     size_t col_size = 0;
     size_t lidar_packet_size = 0;
     bool dual = false;
+    HeaderType header = HeaderType::Standard;  // FUSA: 8-bit type, 32-bit frame id at byte 4
 };
 
 // One field of a pixel's channel block: `bytes` little-endian bytes at `offset`, then
@@ -31,37 +32,152 @@ struct FieldLayout {
     uint32_t mask = 0;
 };
 
-// The one table of each profile's pixel layout (ouster_client parsing.cpp), used by the
-// batcher's decoder and the digest alike.
+// The SDK's field_info(bit_start, bit_size, upshift) as a FieldLayout, so each profile's table
+// below reads as the SDK's (ouster_core parsing.cpp) line for line.
+constexpr FieldLayout bits(int bit_start, int bit_size, int upshift = 0) {
+    const int shift = bit_start % 8, need = shift + bit_size;
+    FieldLayout f;
+    f.offset = uint8_t(bit_start / 8);
+    f.bytes = uint8_t(need <= 8 ? 1 : need <= 16 ? 2 : 4);
+    f.shift = uint8_t(shift);
+    f.scale = uint8_t(upshift);
+    f.mask = bit_size >= 32 ? 0xffffffffu : (1u << bit_size) - 1u;
+    return f;
+}
+
+// The pixel layout of one profile, used by the batcher's decoder and the digest alike.
 struct ChannelLayout {
     FieldLayout range, range2, signal, signal2, reflectivity, reflectivity2, near_ir, flags, flags2;
+    FieldLayout window, zone_mask, red, green, blue;  // FW 3.x fields the pipeline does not use
     int raw_words = 0;  // 32-bit words per pixel block the SDK digests as RAW32_WORDn (0: LEGACY)
+    constexpr bool dual() const { return range2.bytes > 0; }
 };
 
-inline constexpr ChannelLayout kLegacyLayout{
-    {0, 4, 0, 0, 0x000fffff}, {}, {6, 2, 0, 0, 0xffff}, {}, {4, 1, 0, 0, 0xff},  // FW 1.x: u16
-    {}, {8, 2, 0, 0, 0xffff}, {3, 1, 4, 0, 0x0f}, {}, 0};
-inline constexpr ChannelLayout kRng19Layout{
-    {0, 4, 0, 0, 0x0007ffff}, {}, {6, 2, 0, 0, 0xffff}, {}, {4, 1, 0, 0, 0xff},
-    {}, {8, 2, 0, 0, 0xffff}, {2, 1, 3, 0, 0x1f}, {}, 3};
-inline constexpr ChannelLayout kRng15Layout{
-    {0, 2, 0, 3, 0x7fff}, {}, {}, {}, {2, 1, 0, 0, 0xff}, {}, {3, 1, 0, 4, 0xff}, {1, 1, 7, 0, 0x01},
-    {}, 1};
-inline constexpr ChannelLayout kDualLayout{
-    {0, 4, 0, 0, 0x0007ffff}, {4, 4, 0, 0, 0x0007ffff}, {8, 2, 0, 0, 0xffff},
-    {10, 2, 0, 0, 0xffff},    {3, 1, 0, 0, 0xff},       {7, 1, 0, 0, 0xff},
-    {12, 2, 0, 0, 0xffff},    {2, 1, 3, 0, 0x1f},       {6, 1, 3, 0, 0x1f},
-    4};
+// One row per lidar profile of the current SDK: its metadata name, bytes per pixel block and
+// layout. Every other fact about a profile (packet size, dual, digest fields) derives from it.
+struct ProfileSpec {
+    LidarProfile profile;
+    const char* name;
+    uint8_t channel_bytes;
+    ChannelLayout layout;
+};
 
-constexpr const ChannelLayout& channel_layout(LidarProfile p) {
-    switch (p) {
-        case LidarProfile::Legacy: return kLegacyLayout;
-        case LidarProfile::RNG19_RFL8_SIG16_NIR16: return kRng19Layout;
-        case LidarProfile::RNG15_RFL8_NIR8: return kRng15Layout;
-        case LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL: return kDualLayout;
-    }
-    return kLegacyLayout;
+namespace layouts {
+// LEGACY: FW 1.x sends REFLECTIVITY as a u16; the SDK (and so this) reads its low 8 bits.
+inline constexpr ChannelLayout kLegacy = [] {
+    ChannelLayout l;
+    l.range = bits(0, 20), l.flags = bits(28, 4), l.reflectivity = bits(32, 8);
+    l.signal = bits(48, 16), l.near_ir = bits(64, 16);
+    return l;
+}();
+inline constexpr ChannelLayout kSingle = [] {  // RNG19_RFL8_SIG16_NIR16
+    ChannelLayout l;
+    l.range = bits(0, 19), l.flags = bits(19, 5), l.reflectivity = bits(32, 8);
+    l.signal = bits(48, 16), l.near_ir = bits(64, 16), l.window = bits(88, 8);
+    l.raw_words = 3;
+    return l;
+}();
+inline constexpr ChannelLayout kLowBandwidth = [] {  // RNG15_RFL8_NIR8
+    ChannelLayout l;
+    l.range = bits(0, 15, 3), l.flags = bits(15, 1), l.reflectivity = bits(16, 8);
+    l.near_ir = bits(24, 8, 4);
+    l.raw_words = 1;
+    return l;
+}();
+inline constexpr ChannelLayout kLowBandwidthWindow = [] {  // RNG15_RFL8_WIN8
+    ChannelLayout l;
+    l.range = bits(0, 15, 3), l.flags = bits(15, 1), l.reflectivity = bits(16, 8);
+    l.window = bits(24, 8);
+    l.raw_words = 1;
+    return l;
+}();
+inline constexpr ChannelLayout kDual = [] {  // RNG19_RFL8_SIG16_NIR16_DUAL
+    ChannelLayout l;
+    l.range = bits(0, 19), l.flags = bits(19, 5), l.reflectivity = bits(24, 8);
+    l.range2 = bits(32, 19), l.flags2 = bits(51, 5), l.reflectivity2 = bits(56, 8);
+    l.signal = bits(64, 16), l.signal2 = bits(80, 16), l.near_ir = bits(96, 16);
+    l.window = bits(120, 8);
+    l.raw_words = 4;
+    return l;
+}();
+inline constexpr ChannelLayout kFiveWord = [] {  // FIVE_WORD_PIXEL
+    ChannelLayout l = kDual;
+    l.window = {};
+    l.raw_words = 5;
+    return l;
+}();
+inline constexpr ChannelLayout kDualLowBandwidth = [] {  // (FUSA_)RNG15_RFL8_NIR8_DUAL
+    ChannelLayout l;
+    l.range = bits(0, 15, 3), l.flags = bits(15, 1), l.reflectivity = bits(16, 8);
+    l.near_ir = bits(24, 8, 4);
+    l.range2 = bits(32, 15, 3), l.flags2 = bits(47, 1), l.reflectivity2 = bits(48, 8);
+    l.window = bits(56, 8);
+    l.raw_words = 2;
+    return l;
+}();
+inline constexpr ChannelLayout kZoneLowBandwidth = [] {  // RNG15_RFL8_NIR8_ZONE16
+    ChannelLayout l = kLowBandwidth;
+    l.zone_mask = bits(32, 16), l.window = bits(48, 8);
+    l.raw_words = 2;
+    return l;
+}();
+inline constexpr ChannelLayout kZoneSingle = [] {  // RNG19_RFL8_SIG16_NIR16_ZONE16
+    ChannelLayout l;
+    l.range = bits(0, 19), l.flags = bits(19, 5), l.reflectivity = bits(32, 8);
+    l.window = bits(40, 8), l.signal = bits(48, 16), l.near_ir = bits(64, 16);
+    l.zone_mask = bits(80, 16);
+    l.raw_words = 3;
+    return l;
+}();
+inline constexpr ChannelLayout kZoneDual = [] {  // RNG19_RFL8_SIG16_ZONE16_DUAL: no NEAR_IR
+    ChannelLayout l = kDual;
+    l.near_ir = {};
+    l.zone_mask = bits(96, 16);
+    return l;
+}();
+inline constexpr ChannelLayout kRgb = [] {  // RNG19_RFL8_SIG16_NIR16_RGB16
+    ChannelLayout l;
+    l.range = bits(0, 19), l.flags = bits(19, 5), l.reflectivity = bits(24, 8);
+    l.signal = bits(32, 16), l.near_ir = bits(48, 16);
+    l.red = bits(64, 16), l.green = bits(80, 16), l.blue = bits(96, 16);
+    l.raw_words = 4;
+    return l;
+}();
+inline constexpr ChannelLayout kDualRgb = [] {  // RNG19_RFL8_SIG16_NIR16_RGB16_DUAL
+    ChannelLayout l = kDual;
+    l.window = {};
+    l.red = bits(112, 16), l.green = bits(128, 16), l.blue = bits(144, 16);
+    l.raw_words = 5;
+    return l;
+}();
+}  // namespace layouts
+
+inline constexpr ProfileSpec kProfiles[] = {
+    {LidarProfile::Legacy, "LEGACY", 12, layouts::kLegacy},
+    {LidarProfile::RNG19_RFL8_SIG16_NIR16, "RNG19_RFL8_SIG16_NIR16", 12, layouts::kSingle},
+    {LidarProfile::RNG15_RFL8_NIR8, "RNG15_RFL8_NIR8", 4, layouts::kLowBandwidth},
+    {LidarProfile::RNG19_RFL8_SIG16_NIR16_DUAL, "RNG19_RFL8_SIG16_NIR16_DUAL", 16, layouts::kDual},
+    {LidarProfile::FIVE_WORD_PIXEL, "FIVE_WORD_PIXEL", 20, layouts::kFiveWord},
+    {LidarProfile::FUSA_RNG15_RFL8_NIR8_DUAL, "FUSA_RNG15_RFL8_NIR8_DUAL", 8,
+     layouts::kDualLowBandwidth},
+    {LidarProfile::RNG15_RFL8_NIR8_DUAL, "RNG15_RFL8_NIR8_DUAL", 8, layouts::kDualLowBandwidth},
+    {LidarProfile::RNG15_RFL8_NIR8_ZONE16, "RNG15_RFL8_NIR8_ZONE16", 8, layouts::kZoneLowBandwidth},
+    {LidarProfile::RNG19_RFL8_SIG16_NIR16_ZONE16, "RNG19_RFL8_SIG16_NIR16_ZONE16", 12,
+     layouts::kZoneSingle},
+    {LidarProfile::RNG15_RFL8_WIN8, "RNG15_RFL8_WIN8", 4, layouts::kLowBandwidthWindow},
+    {LidarProfile::RNG19_RFL8_SIG16_ZONE16_DUAL, "RNG19_RFL8_SIG16_ZONE16_DUAL", 16,
+     layouts::kZoneDual},
+    {LidarProfile::RNG19_RFL8_SIG16_NIR16_RGB16, "RNG19_RFL8_SIG16_NIR16_RGB16", 16, layouts::kRgb},
+    {LidarProfile::RNG19_RFL8_SIG16_NIR16_RGB16_DUAL, "RNG19_RFL8_SIG16_NIR16_RGB16_DUAL", 20,
+     layouts::kDualRgb},
+};
+
+constexpr const ProfileSpec& profile_spec(LidarProfile p) {
+    for (const ProfileSpec& s : kProfiles)
+        if (s.profile == p) return s;
+    return kProfiles[0];
 }
+constexpr const ChannelLayout& channel_layout(LidarProfile p) { return profile_spec(p).layout; }
 
 // A field's value from the pixel block at px (0 when the profile has no such field).
 inline uint32_t read_field(const FieldLayout& f, const uint8_t* px) {
@@ -73,18 +189,22 @@ inline uint32_t read_field(const FieldLayout& f, const uint8_t* px) {
 // The layout field of an SDK field name ("RANGE", "FLAGS2", ...); nullptr for RAW32_WORDn.
 const FieldLayout* field_by_name(const ChannelLayout& layout, const std::string& name);
 
+// header: the packet header's layout; by default the SDK's (FUSA for FUSA_RNG15_RFL8_NIR8_DUAL).
 PacketFormat make_packet_format(LidarProfile profile, int pixels_per_column, int columns_per_packet,
                                 int columns_per_frame);
+PacketFormat make_packet_format(LidarProfile profile, int pixels_per_column, int columns_per_packet,
+                                int columns_per_frame, HeaderType header);
+HeaderType default_header_type(LidarProfile profile);
 PacketFormat make_packet_format(const SensorInfo& info);
 
 // Every profile this build decodes, for "which profile does this packet size fit" messages.
 bool profile_for_packet_size(size_t size, int pixels_per_column, int columns_per_packet,
                              LidarProfile& out);
 
-// Packet header (FW 2.2+ profiles; zeros for LEGACY).
+// Packet header (FW 2.2+ profiles; zeros for LEGACY). STANDARD and FUSA lay it out differently.
 struct LidarPacketHeader {
     uint16_t packet_type = 0;
-    uint16_t frame_id = 0;
+    uint32_t frame_id = 0;    // 16 bits (STANDARD) or 32 bits (FUSA)
     uint32_t init_id = 0;     // 24 bits
     uint64_t prod_sn = 0;     // 40 bits
     uint8_t alert_flags = 0;  // byte 12 (FW 3.x: cursor/overflow/active)

@@ -27,7 +27,7 @@ struct BatcherCounters {
     uint64_t incomplete_scans = 0;
     uint64_t late_packets = 0;       // dropped: belonged to an already emitted scan
     uint64_t init_id_changes = 0;    // sensor restarts seen
-    uint64_t unfinished_at_end = 0;  // flush(): the capture ended inside this scan; not emitted
+    uint64_t unfinished_at_end = 0;  // flush(): the capture ended inside a later scan; not emitted
     uint64_t discarded_scans = 0;    // partial scans dropped (init_id change, stale by 2+ frames)
     size_t last_wrong_size = 0;      // size of the last wrong-size packet, for the error message
     uint64_t missed_frames = 0;      // frame ids jumped over between scans (silence, burst loss)
@@ -81,7 +81,7 @@ private:
         int packets_seen = 0;
         bool active = false;
     };
-    void start(Slot& slot, uint16_t frame_id, const LidarPacketHeader& hdr);
+    void start(Slot& slot, uint32_t frame_id, const LidarPacketHeader& hdr);
     void write_packet(Slot& slot, const uint8_t* packet);
     void emit();  // slot_[0] -> *out_ (else the ready scans), slot_[1] becomes slot_[0]
     bool take_ready(LidarScan& out);

@@ -9,16 +9,29 @@
 
 namespace persontrack::ouster {
 
+// Every lidar profile of the current SDK; their layouts: kProfiles in packet_format.h.
 enum class LidarProfile {
-    Legacy,                       // FW < 2.2 default: 16 columns per packet, column status word
-    RNG19_RFL8_SIG16_NIR16,       // single return, 12-byte channel blocks
-    RNG15_RFL8_NIR8,              // low data rate, 4-byte channel blocks
-    RNG19_RFL8_SIG16_NIR16_DUAL,  // two returns, 16-byte channel blocks
+    Legacy,                             // FW < 2.2 default: 16 columns per packet, status word
+    RNG19_RFL8_SIG16_NIR16,             // single return, 12-byte channel blocks
+    RNG15_RFL8_NIR8,                    // low data rate, 4-byte channel blocks
+    RNG19_RFL8_SIG16_NIR16_DUAL,        // two returns, 16-byte channel blocks
+    FIVE_WORD_PIXEL,                    // two returns, 20-byte blocks
+    FUSA_RNG15_RFL8_NIR8_DUAL,          // functional-safety firmware: two low-rate returns
+    RNG15_RFL8_NIR8_DUAL,               // two low-rate returns, 8-byte blocks
+    RNG15_RFL8_NIR8_ZONE16,             // FW 3.2 zone monitor, low rate + zone mask
+    RNG19_RFL8_SIG16_NIR16_ZONE16,      // FW 3.2 zone monitor, single return + zone mask
+    RNG15_RFL8_WIN8,                    // low rate with window, no NEAR_IR
+    RNG19_RFL8_SIG16_ZONE16_DUAL,       // two returns + zone mask, no NEAR_IR
+    RNG19_RFL8_SIG16_NIR16_RGB16,       // single return + colour
+    RNG19_RFL8_SIG16_NIR16_RGB16_DUAL,  // two returns + colour
 };
 
+// Packet header layout (FW 3.2 metadata key lidar_data_format.header_type).
+enum class HeaderType { Standard, Fusa };
+
 enum class ImuProfile {
-    Legacy,  // 48-byte packets
-    Other,   // a newer profile (e.g. ACCEL32_GYRO32_NMEA) this build does not decode
+    Legacy,             // 48-byte packets, one sample each
+    Accel32Gyro32Nmea,  // FW 3.2: header, NMEA block, imu_measurements_per_packet samples
 };
 
 using Mat4 = Eigen::Matrix4d;  // homogeneous transform; metadata JSON holds it row-major
@@ -40,6 +53,8 @@ struct SensorInfo {
     std::vector<int> pixel_shift_by_row;  // H entries
     LidarProfile udp_profile_lidar = LidarProfile::Legacy;
     ImuProfile udp_profile_imu = ImuProfile::Legacy;
+    HeaderType header_type = HeaderType::Standard;
+    int imu_measurements_per_packet = 1;  // ACCEL32_GYRO32_NMEA only
 
     // Geometry.
     std::vector<double> beam_altitude_angles;           // degrees, H entries
@@ -54,6 +69,7 @@ struct SensorInfo {
     int udp_port_imu = 7503;
 };
 
-const char* to_string(LidarProfile profile);
+const char* to_string(LidarProfile profile);  // the metadata name (packet_format.cpp's table)
+const char* to_string(ImuProfile profile);
 
 }  // namespace persontrack::ouster

@@ -65,7 +65,7 @@ struct DebugFrame {
 };
 
 struct FrameResult {
-    uint16_t frame_id = 0;
+    uint32_t frame_id = 0;
     uint64_t sensor_time_ns = 0;
     bool background_ready = false;       // false while the model is being built/calibrated
     std::vector<TrackOutput> tracks;     // confirmed (and coasting) tracks

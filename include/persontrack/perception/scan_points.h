@@ -13,7 +13,7 @@ namespace persontrack::perception {
 struct ScanPoints {
     int w = 0;
     int h = 0;
-    uint16_t frame_id = 0;
+    uint32_t frame_id = 0;
     uint64_t sensor_time_ns = 0;
     // Per pixel, row-major [row * w + col] of the DESTAGGERED image, so neighbouring columns are
     // neighbouring azimuths. Metres in the sensor frame; range 0 marks "no return".

@@ -69,12 +69,12 @@ void write_scan(std::FILE* f, const ouster::LidarScan& s, const std::vector<doub
 // The chosen scan (--frame, else the first); throws CliError when there is none.
 ouster::LidarScan find_scan(const CaptureInput& in, const std::optional<int>& frame) {
     std::optional<ouster::LidarScan> chosen;
-    int first = -1, last = -1;
+    int64_t first = -1, last = -1;
     io::CaptureCallbacks cb;
     cb.on_scan = [&](const ouster::LidarScan& s) {
         if (first < 0) first = s.frame_id;
         last = s.frame_id;
-        if (!frame || s.frame_id == *frame) {
+        if (!frame || int64_t(s.frame_id) == *frame) {
             chosen = s;
             return false;
         }

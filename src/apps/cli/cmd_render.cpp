@@ -114,7 +114,7 @@ Scene capture_scene(const RenderOptions& o) {
     cb.on_scan = [&](const ouster::LidarScan& scan) {
         if (first < 0) first = scan.frame_id;
         last = scan.frame_id;
-        if (o.frame >= 0 && scan.frame_id != o.frame) return true;
+        if (o.frame >= 0 && int64_t(scan.frame_id) != o.frame) return true;
         ouster::cartesian(scan, lut, sc.xyz);
         frame_id = scan.frame_id;
         found = true;

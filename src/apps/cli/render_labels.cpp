@@ -83,8 +83,9 @@ Run run_pipeline(const LabelRenderOptions& o, perception::PipelineParams params)
         }
         const int index = run.scans++;
         perception::FrameResult r = pipe->process(s);
-        const bool wanted = o.frame >= 0 ? (scenario ? index == o.frame : s.frame_id == o.frame)
-                                         : r.background_ready && r.persons > 0;
+        const bool wanted = o.frame >= 0
+                                ? (scenario ? index == o.frame : int64_t(s.frame_id) == o.frame)
+                                : r.background_ready && r.persons > 0;
         Chosen& into = wanted ? run.chosen : run.last;
         into.scan = s;
         into.result = std::move(r);
