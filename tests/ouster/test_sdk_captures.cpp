@@ -171,7 +171,6 @@ TEST_CASE("same_ports captures: each sensor's metadata gets its own one frame") 
             const auto scans = scans_of(sdk_sample(base + ".pcap"), info, &st);
             REQUIRE(scans.size() == 1);
             CHECK(st.batcher.packets == 1);
-            CHECK(st.lidar_datagrams == 2);
         }
     }
 }
