@@ -1,6 +1,7 @@
 // VERSION and STATUS lines: the shared formats of output/track_json.h plus the daemon's own
 // fields (timestamp mode, receive counters, pipeline timings), appended after them; and the
 // greeting a new TCP client gets (VERSION, then the conditions holding now).
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "daemon_state.h"
@@ -11,8 +12,23 @@ namespace persontrack::daemon {
 
 using Json = nlohmann::ordered_json;
 
+namespace {
+
+double centi(double v) { return std::round(v * 100) / 100; }
+
+// The estimated mount tilt (issue 14): where it came from, pitch and roll, whether levelled.
+void add_tilt(Json& j, const perception::Tilt& t) {
+    j["tilt_source"] = perception::to_string(t.source);
+    j["pitch_deg"] = centi(t.pitch_deg);
+    j["roll_deg"] = centi(t.roll_deg);
+    j["levelled"] = t.applied;
+}
+
+}  // namespace
+
 std::string daemon_version_line(const ouster::SensorInfo& info, const std::string& preset,
-                                const SiteConfig& site) {
+                                const SiteConfig& site, const perception::Tilt& tilt,
+                                bool level_frame) {
     output::VersionInfo v;
     v.release = PERSONTRACK_VERSION_STRING;
     v.sensor = info.prod_line;
@@ -23,7 +39,7 @@ std::string daemon_version_line(const ouster::SensorInfo& info, const std::strin
     j["firmware"] = info.fw_rev;
     j["udp_profile_lidar"] = ouster::to_string(info.udp_profile_lidar);
     j["timestamp_mode"] = info.timestamp_mode.empty() ? "unknown" : info.timestamp_mode;
-    j["frame"] = site.set ? "site" : "sensor";
+    j["frame"] = site.set ? "site" : level_frame ? "level" : "sensor";
     if (site.set)  // the pose, so a client can go back to the sensor frame (docs/zones.md)
         j["site"] = {{"x", site.pose.x},
                      {"y", site.pose.y},
@@ -31,6 +47,7 @@ std::string daemon_version_line(const ouster::SensorInfo& info, const std::strin
                      {"yaw_deg", site.pose.yaw_deg},
                      {"pitch_deg", site.pose.pitch_deg},
                      {"roll_deg", site.pose.roll_deg}};
+    add_tilt(j, tilt);
     return j.dump();
 }
 
@@ -111,6 +128,7 @@ std::string daemon_status_line(const StatusInputs& s) {
     j["last_packet_age_s"] = std::round(s.last_packet_age_s * 1000) / 1000;
     j["view_moving"] = s.view_moving;
     j["view_moves"] = s.view_moves;
+    add_tilt(j, s.tilt);
     if (s.mqtt)
         j["mqtt"] = {{"connected", s.mqtt->connected}, {"published", s.mqtt->published},
                      {"dropped", s.mqtt->dropped},     {"queued", s.mqtt->queued},

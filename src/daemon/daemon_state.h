@@ -27,6 +27,7 @@
 #include "persontrack/ouster/scan_batcher.h"
 #include "persontrack/ouster/sensor_info.h"
 #include "persontrack/output/tcp_server.h"
+#include "persontrack/perception/frame_result.h"
 
 namespace persontrack::daemon {
 
@@ -145,7 +146,10 @@ struct Daemon::State {
 inline void name_thread(const char* name) { pthread_setname_np(pthread_self(), name); }
 
 // daemon_lines.cpp: the VERSION line with the daemon's extra fields.
+// `tilt`: what the pipeline levels with (issue 14), unknown until the first background;
+// `level_frame`: tracks are in the level frame (pipeline.level.level_frame_tracks).
 std::string daemon_version_line(const ouster::SensorInfo& info, const std::string& preset,
-                                const SiteConfig& site);
+                                const SiteConfig& site, const perception::Tilt& tilt = {},
+                                bool level_frame = false);
 
 }  // namespace persontrack::daemon

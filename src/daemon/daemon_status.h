@@ -23,6 +23,7 @@ struct StatusInputs {
     bool background_ready = false;
     bool view_moving = false;  // the sensor's view moves (issue 20): no tracks meanwhile
     int view_moves = 0;        // times it began to move since the start
+    perception::Tilt tilt;     // the mount's estimated tilt (issue 14)
     std::string timestamp_mode, source;
     double last_packet_age_s = 0;  // since the last datagram on the lidar port (or the start)
     std::optional<output::MqttCounters> mqtt;  // when output.mqtt.url is set

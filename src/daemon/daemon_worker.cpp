@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
 #include <memory>
 
 #include "daemon_sinks.h"
@@ -111,7 +112,8 @@ private:
                                    fresh.output.tcp.disconnect_dropped,
                                    fresh.output.tcp.max_clients);
             const std::string version =
-                daemon_version_line(geometry_, fresh.pipeline.preset, s_.config.site);
+                daemon_version_line(geometry_, fresh.pipeline.preset, s_.config.site, tilt_,
+                                    fresh.pipeline.level.level_frame_tracks);
             sinks_.configure(fresh.output, version, geometry_.prod_sn);
             fresh.site = s_.config.site;  // the pose is a restart key
             zones_.configure(fresh, now);
@@ -170,6 +172,7 @@ private:
     void follow_geometry(uint64_t generation) {
         if (generation == generation_) return;
         geometry_ = current_info(s_, generation_);
+        tilt_ = perception::Tilt{};  // estimated again with the new background
         tracker_.set_geometry(geometry_, effective_params(s_.config, geometry_));
         sinks_.set_version(s_.version_now());  // UDP and file readers learn the new sensor
         spdlog::debug("new sensor geometry {} {}: background and tracks reset", geometry_.prod_line,
@@ -203,6 +206,30 @@ private:
             t.result.background_ready ? "ready" : "building", t.result.background_voxels,
             t.processing_s * 1e3, t.stamp.latency_ms);
         report_view_motion(t.result);
+        report_tilt(t.result);
+    }
+
+    // A new tilt estimate (a background was built): VERSION says it, to new clients, UDP and
+    // the file. While the view moves there is none; the last one stands.
+    void report_tilt(const perception::FrameResult& r) {
+        if (r.view_moving || r.tilt.source == perception::TiltSource::None) return;
+        const perception::Tilt& t = r.tilt;
+        if (t.source == tilt_.source && t.applied == tilt_.applied &&
+            std::fabs(t.pitch_deg - tilt_.pitch_deg) < 0.05f &&
+            std::fabs(t.roll_deg - tilt_.roll_deg) < 0.05f)
+            return;
+        tilt_ = t;
+        const std::string version =
+            daemon_version_line(geometry_, s_.config.pipeline.preset, s_.config.site, tilt_,
+                                s_.config.pipeline.level.level_frame_tracks);
+        {
+            std::lock_guard<std::mutex> lock(s_.version_mutex);
+            s_.version = version;
+        }
+        sinks_.set_version(version);
+        spdlog::info("sensor tilt from the {}: pitch {:.2f} deg, roll {:.2f} deg{}",
+                     perception::to_string(t.source), t.pitch_deg, t.roll_deg,
+                     t.applied ? " (levelled)" : " (taken as level)");
     }
 
     // The IMU samples that arrived since the last scan, for the pipeline's view-motion check.
@@ -278,6 +305,7 @@ private:
         st.background_ready = last_background_;
         st.view_moving = view_moving_;
         st.view_moves = view_moves_;
+        st.tilt = tilt_;
         st.columns_per_packet = geometry_.columns_per_packet;
         st.timestamp_mode = geometry_.timestamp_mode;
         st.source = source_;
@@ -322,6 +350,7 @@ private:
     ScanTracker tracker_;
     bool view_moving_ = false;
     int view_moves_ = 0;
+    perception::Tilt tilt_;  // the last estimate the pipeline reported
     Sinks sinks_;
     ZoneOutput zones_;
     const uint64_t watchdog_us_ = watchdog_interval_us();

@@ -42,6 +42,7 @@ void BackgroundModel::add(const ScanPoints& scan, const ScanGeometry& geom, cons
         const int id = int(voxels_.size());
         BackgroundVoxel b;
         b.centre = v.centre;
+        b.ground = v.ground;
         for (int k = 0; k < v.count; ++k) {
             const int p = set.members[size_t(v.first + k)];
             if (owner_[p] >= 0) continue;  // keep the first surface seen on a pixel
@@ -54,6 +55,7 @@ void BackgroundModel::add(const ScanPoints& scan, const ScanGeometry& geom, cons
         ++live_;
     }
     if (slots_.size() != n) slots_.assign(n, Slot{});
+    floor_cover_ = bp.floor_cover_m;
     const float rho = bp.radius_factor * vp.radius;
     for (size_t i = voxels_.size() - which.size(); i < voxels_.size(); ++i)
         cover(geom, i, rho, nullptr);
@@ -90,18 +92,33 @@ void BackgroundModel::add_interval(Slot& s, float lo, float hi) {
     }
 }
 
+namespace {
+
+// [lo, hi] along a ray of vertical component dz cut to where it lies within `band` of height cz.
+bool clip_to_slab(float dz, float cz, float band, float& lo, float& hi) {
+    if (std::fabs(dz) < 1e-6f) return std::fabs(cz) <= band;
+    float a = (cz - band) / dz, b = (cz + band) / dz;
+    if (a > b) std::swap(a, b);
+    lo = std::max(lo, a);
+    hi = std::min(hi, b);
+    return lo <= hi;
+}
+
+}  // namespace
+
 void BackgroundModel::cover(const ScanGeometry& geom, size_t i, float rho,
                             const std::vector<uint8_t>* mark) {
     const BackgroundVoxel& b = voxels_[i];
     const float rho2 = rho * rho;
     const float dist = b.centre.norm();
     const float half = cone_half_angle(rho, dist);
-    const float el = dist > 0 ? std::asin(std::clamp(b.centre.z() / dist, -1.f, 1.f)) : 0.f;
+    const float el = geom.elevation_of(b.centre);
     int r0, r1;
     geom.rows_within(el, half, r0, r1);
     const int col = seeds_[i] % geom.w;
     const int hc = geom.col_half_window(half, el);
     const bool all_cols = 2 * hc + 1 >= geom.w;
+    const bool slab = b.ground && geom.levelled && floor_cover_ > 0;
     for (int r = r0; r <= r1; ++r) {
         for (int dc = all_cols ? 0 : -hc; dc <= (all_cols ? geom.w - 1 : hc); ++dc) {
             int c = all_cols ? dc : col + dc;
@@ -113,13 +130,16 @@ void BackgroundModel::cover(const ScanGeometry& geom, size_t i, float rho,
             const float perp2 = b.centre.squaredNorm() - t * t;
             if (perp2 > rho2) continue;
             const float hw = std::sqrt(rho2 - perp2);
-            add_interval(slots_[p], t - hw, t + hw);
+            float lo = t - hw, hi = t + hw;
+            if (slab && !clip_to_slab(d.z(), b.centre.z(), floor_cover_, lo, hi)) continue;
+            add_interval(slots_[p], lo, hi);
         }
     }
 }
 
 void BackgroundModel::rebuild(const ScanGeometry& geom, const BackgroundParams& bp,
                               const VoxelParams& vp) {
+    floor_cover_ = bp.floor_cover_m;
     slots_.assign(size_t(geom.w) * geom.h, Slot{});
     if (owner_.empty()) return;
     const float rho = bp.radius_factor * vp.radius;
@@ -137,7 +157,7 @@ void BackgroundModel::rebuild_around(const ScanGeometry& geom, const std::vector
         const BackgroundVoxel& b = voxels_[i];
         const float dist = b.centre.norm();
         const float half = cone_half_angle(rho, dist);
-        const float el = dist > 0 ? std::asin(std::clamp(b.centre.z() / dist, -1.f, 1.f)) : 0.f;
+        const float el = geom.elevation_of(b.centre);
         int r0, r1;
         geom.rows_within(el, half, r0, r1);
         const int col = seeds_[i] % geom.w;

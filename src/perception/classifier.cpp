@@ -16,6 +16,13 @@ namespace {
 constexpr int kMinCornerVoxels = 8;
 }  // namespace
 
+float GroundContext::lowest_elevation_at(float azimuth) const {
+    if (lowest_elevation_by_az.empty()) return lowest_elevation;
+    const int n = int(lowest_elevation_by_az.size());
+    const int bin = int(std::floor((azimuth + kPi<float>) / (2 * kPi<float>)*n));
+    return lowest_elevation_by_az[size_t(std::clamp(bin, 0, n - 1))];
+}
+
 int shape_vote(const Object& o, const ClassifierParams& p, const GroundContext& g) {
     // An object reaching the lowest or highest beam is cut off by the field of view. Rows are
     // exact; elevations seen from the sensor frame's origin are off by the lidar's mount height.
@@ -29,7 +36,8 @@ int shape_vote(const Object& o, const ClassifierParams& p, const GroundContext& 
     if (fits && p.max_floor_gap > 0 && !std::isnan(g.floor_z)) {
         // The floor nearer than the lowest beam reaches is hidden: close persons look cut off.
         const float dh = o.centroid.head<2>().norm() - 0.5f * o.length;
-        const float visible = std::max(g.floor_z, dh * std::tan(g.lowest_elevation));
+        const float low = g.lowest_elevation_at(std::atan2(o.centroid.y(), o.centroid.x()));
+        const float visible = std::max(g.floor_z, dh * std::tan(low));
         fits = o.min.z() <= visible + p.max_floor_gap;
     }
     return fits ? +1 : -1;

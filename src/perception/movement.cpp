@@ -13,8 +13,8 @@ void add_roi(const ScanPoints& scan, const ScanGeometry& geom, const BackgroundM
     const float dist = roi.centre.norm();
     if (dist <= 0) return;
     const float half = cone_half_angle(roi.radius, dist);
-    const float el = std::asin(std::clamp(roi.centre.z() / dist, -1.f, 1.f));
-    const int col = geom.col_of(std::atan2(roi.centre.y(), roi.centre.x()));
+    const float el = geom.elevation_of(roi.centre);
+    const int col = geom.col_of(geom.azimuth_of(roi.centre));
     int r0, r1;
     geom.rows_within(el, half, r0, r1);
     const int hc = geom.col_half_window(half, el);

@@ -4,12 +4,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
+#include "persontrack/numeric.h"
 #include "persontrack/perception/background_model.h"
 #include "persontrack/perception/classifier.h"
 #include "persontrack/perception/debug_frame.h"
 #include "persontrack/perception/frame_gap.h"
 #include "persontrack/perception/furniture_split.h"
+#include "persontrack/perception/level_frame.h"
 #include "persontrack/perception/movement.h"
 #include "persontrack/perception/object_split.h"
 #include "persontrack/perception/scan_geometry.h"
@@ -59,11 +62,17 @@ struct Detection {
     std::vector<Object> objects;  // segmented and classified
 };
 
-// The geometry of the sensor's image and the floor, both read from the creation scan.
+// The geometry of the sensor's image, its tilt and the floor, all read at the creation scan.
 struct Scene {
     ScanGeometry geom;
     float floor_z = 0;
+    Tilt tilt;
+    Eigen::Matrix3f to_level = Eigen::Matrix3f::Identity();  // sensor -> perception frame
+    std::vector<float> lowest_elevation_by_az;  // level frame, when tilted (GroundContext)
 };
+
+// Bins of the lowest-beam table of a tilted sensor (5 degrees each).
+constexpr int kElevationBins = 72;
 
 struct Pipeline::Impl {
     PipelineParams params;
@@ -74,7 +83,10 @@ struct Pipeline::Impl {
     std::vector<RoiSphere> rois;  // predicted by the last scan's tracking for this one (4.5.3)
     VoxelScratch scratch;         // buffers kept between scans: voxelization allocates nothing
     VoxelSet voxels;
-    ViewMotion view_motion;  // the sensor bumped or moving (issue 20)
+    ViewMotion view_motion;      // the sensor bumped or moving (issue 20)
+    GravityEstimator gravity;    // the IMU's still accelerometer readings (issue 14)
+    ScanPoints levelled;         // the scan in the level frame, when the sensor is tilted
+    bool raw_voxelized = false;  // `voxels` holds the creation scan's, as it came (floor tilt)
 
     explicit Impl(const PipelineParams& p)
         : params(p),
@@ -82,21 +94,25 @@ struct Pipeline::Impl {
           tracker(p.tracker, p.frame_period_s),
           view_motion(p.view_motion) {}
 
-    FrameResult process(const ScanPoints& scan) {
+    FrameResult process(const ScanPoints& scan_in) {
         Stopwatch total;
         FrameResult out;
-        out.frame_id = scan.frame_id;
-        out.sensor_time_ns = scan.sensor_time_ns;
-        if (!has_image(scan)) return out;
-        if (scene.geom.valid() && (scene.geom.w != scan.w || scene.geom.h != scan.h))
-            forget();                           // another lidar mode
-        if (view_moves(scan, out)) return out;  // no tracks until the view is still again
+        out.frame_id = scan_in.frame_id;
+        out.sensor_time_ns = scan_in.sensor_time_ns;
+        if (!has_image(scan_in)) return out;
+        if (scene.geom.valid() && (scene.geom.w != scan_in.w || scene.geom.h != scan_in.h))
+            forget();                              // another lidar mode
+        if (view_moves(scan_in, out)) return out;  // no tracks until the view is still again
+        const bool create = background.needs_creation();
+        if (create) choose_frame(scan_in);
+        const ScanPoints& scan = perception_view(scan_in);
 
-        const Detection found = background.needs_creation() ? detect_whole_scan(scan, out)
-                                                            : detect_moving_objects(scan, out);
+        const Detection found =
+            create ? detect_whole_scan(scan, out) : detect_moving_objects(scan, out);
         tracker.skip_scans(frames.missed_before(scan.frame_id));  // lost scans are missed ones
         const std::vector<uint32_t> object_track = track(scan, found.objects, out);
         keep_background(scan, found, object_track, out);
+        report_in_frame(out);
 
         out.background_ready = background.ready();
         out.background_voxels = background.size();
@@ -111,8 +127,10 @@ struct Pipeline::Impl {
     // the background model built from it.
     Detection detect_whole_scan(const ScanPoints& scan, FrameResult& out) {
         Stopwatch all, stage;
-        scene.geom = make_scan_geometry(scan);
-        voxelize(scan, scene.geom, params.voxel, nullptr, scratch, voxels);
+        if (!raw_voxelized || scene.tilt.applied)
+            voxelize(scan, scene.geom, params.voxel, nullptr, scratch, voxels);
+        raw_voxelized = false;
+        if (scene.tilt.applied) scene.lowest_elevation_by_az = lowest_elevations(scan);
         scene.floor_z = estimate_floor_z(voxels, params.voxel);
         mark_ground(voxels, scene.floor_z, params.voxel);
         out.timings.voxelize = stage.lap();
@@ -184,7 +202,62 @@ struct Pipeline::Impl {
         g.rows = scene.geom.h;
         const auto& alt = scene.geom.altitude;
         if (!alt.empty()) g.lowest_elevation = *std::min_element(alt.begin(), alt.end());
+        g.lowest_elevation_by_az = scene.lowest_elevation_by_az;
         return g;
+    }
+
+    // Issue 14: the sensor's tilt, from the IMU when its packets came, else from the floor of
+    // this (creation) scan; the background and everything after live in its level frame.
+    void choose_frame(const ScanPoints& scan) {
+        scene.geom = make_scan_geometry(scan);
+        scene.tilt = estimate_tilt(scan);
+        const LevelParams& lp = params.level;
+        scene.tilt.applied = lp.enabled && scene.tilt.source != TiltSource::None &&
+                             std::max(std::fabs(scene.tilt.pitch_deg),
+                                      std::fabs(scene.tilt.roll_deg)) >= lp.min_tilt_deg;
+        scene.to_level =
+            scene.tilt.applied ? level_rotation(scene.tilt) : Eigen::Matrix3f::Identity();
+        scene.geom.levelled = scene.tilt.applied;
+        scene.geom.to_sensor = scene.to_level.transpose();
+    }
+
+    Tilt estimate_tilt(const ScanPoints& scan) {
+        const LevelParams& lp = params.level;
+        Eigen::Vector3f up;
+        if (!lp.enabled) return Tilt{};
+        if (lp.use_imu && gravity.up(lp, up)) return tilt_of(up, TiltSource::Imu);
+        if (!lp.use_floor) return Tilt{};
+        voxelize(scan, scene.geom, params.voxel, nullptr, scratch, voxels);
+        raw_voxelized = true;  // the creation scan reuses these when the view stays as it is
+        return floor_up(voxels, up) ? tilt_of(up, TiltSource::Floor) : Tilt{};
+    }
+
+    const ScanPoints& perception_view(const ScanPoints& scan) {
+        if (!scene.tilt.applied) return scan;
+        level_scan(scan, scene.to_level, levelled);
+        return levelled;
+    }
+
+    // Per azimuth bin the lowest elevation a beam reaches in the level frame.
+    static std::vector<float> lowest_elevations(const ScanPoints& scan) {
+        std::vector<float> low(kElevationBins, 1.f);  // sin(elevation), then the angle
+        for (size_t i = 0; i < scan.dir_z.size(); ++i) {
+            const float az = std::atan2(scan.dir_y[i], scan.dir_x[i]);
+            const int b =
+                std::clamp(int(std::floor((az + kPi<float>) / (2 * kPi<float>)*kElevationBins)), 0,
+                           kElevationBins - 1);
+            low[size_t(b)] = std::min(low[size_t(b)], scan.dir_z[i]);
+        }
+        for (float& v : low) v = std::asin(std::clamp(v, -1.f, 1.f));
+        return low;
+    }
+
+    // Tracks leave in the sensor frame unless the level frame is asked for.
+    void report_in_frame(FrameResult& out) const {
+        out.tilt = scene.tilt;
+        if (!scene.tilt.applied || params.level.level_frame_tracks) return;
+        tracks_to_sensor(scene.to_level, out.tracks);
+        tracks_to_sensor(scene.to_level, out.tentative);
     }
 
     // 4.5: track update, recovery, elimination, then the ROIs predicted for the next scan.
@@ -249,10 +322,14 @@ Pipeline& Pipeline::operator=(Pipeline&&) noexcept = default;
 
 FrameResult Pipeline::process(const ScanPoints& scan) { return impl_->process(scan); }
 void Pipeline::set_params(const PipelineParams& params) { impl_->set_params(params); }
-void Pipeline::add_imu(const ImuReading& reading) { impl_->view_motion.add_imu(reading); }
+void Pipeline::add_imu(const ImuReading& reading) {
+    impl_->view_motion.add_imu(reading);
+    impl_->gravity.add(reading, impl_->params.level);
+}
 void Pipeline::reset() {
     impl_->forget();
     impl_->view_motion.reset();
+    impl_->gravity.reset();
 }
 
 }  // namespace persontrack::perception

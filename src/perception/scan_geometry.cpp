@@ -51,6 +51,19 @@ int ScanGeometry::col_half_window(float half, float el) const {
     return std::min(w / 2, int(std::ceil(az / col_step)) + 1);
 }
 
+float ScanGeometry::elevation_of(const Eigen::Vector3f& p) const {
+    const float dist = p.norm();
+    if (dist <= 0) return 0.f;
+    const float z = levelled ? to_sensor.row(2).dot(p) : p.z();
+    return std::asin(std::clamp(z / dist, -1.f, 1.f));
+}
+
+float ScanGeometry::azimuth_of(const Eigen::Vector3f& p) const {
+    if (!levelled) return std::atan2(p.y(), p.x());
+    const Eigen::Vector3f s = to_sensor * p;
+    return std::atan2(s.y(), s.x());
+}
+
 ScanGeometry make_scan_geometry(const ScanPoints& scan) {
     ScanGeometry g;
     g.w = scan.w;
@@ -94,8 +107,8 @@ bool hidden_behind_closer(const ScanPoints& scan, const ScanGeometry& geom,
                           const Eigen::Vector3f& c, float min_range) {
     const float dist = c.norm();
     if (dist <= 0 || !geom.valid()) return false;
-    const float el = std::asin(std::clamp(c.z() / dist, -1.f, 1.f));
-    const int col = geom.col_of(std::atan2(c.y(), c.x()));
+    const float el = geom.elevation_of(c);
+    const int col = geom.col_of(geom.azimuth_of(c));
     int r0, r1;
     geom.rows_within(el, geom.max_row_step, r0, r1);
     int closer = 0, total = 0;

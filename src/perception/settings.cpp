@@ -66,6 +66,10 @@ const std::vector<Setting> kSettings = {
               "when confirmed)"),
     PT_NUMBER(background.hold_unmoved_radius, 0, kMax, "m",
               "The radius of hold_unmoved_new_tracks"),
+    PT_NUMBER(background.floor_cover_m, 0, kMax, "m",
+              "On a levelled view (a tilted sensor) a floor voxel makes static only the points "
+              "within this height of its centre, not its whole radius_factor * r sphere, which "
+              "swallowed the lower legs of persons seen from above. 0 = the sphere"),
 
     PT_NUMBER(segmentation.link_margin, 0, kMax, "m",
               "Added to w_D (eq. 4.1) so voxels separated by one beam gap link"),
@@ -200,6 +204,22 @@ const std::vector<Setting> kSettings = {
     PT_NUMBER(roi_surface_margin, 0, kMax, "m",
               "How far a ROI point must lie in front of the background surface"),
     PT_OPTION(debug, "Fill FrameResult::debug (objects, voxels, votes, point labels)"),
+
+    PT_OPTION(level.enabled,
+              "Perceive a tilted sensor's scans in the gravity-aligned frame of its estimated "
+              "pitch and roll (IMU, else the floor), so heights and floor contact hold"),
+    PT_NUMBER(level.min_tilt_deg, 0, 90, "deg",
+              "A smaller estimated tilt is taken as level: the scan is used as it is"),
+    PT_OPTION(level.use_imu, "Tilt from the IMU's accelerometer, averaged while still"),
+    PT_OPTION(level.use_floor,
+              "Without IMU packets, tilt from the floor plane found in the first scan"),
+    PT_NUMBER(level.imu_min_samples, 1, kLong, "samples",
+              "Still accelerometer samples needed for an IMU tilt (100 Hz)"),
+    PT_NUMBER(level.imu_still_dps, 0, kMax, "deg/s",
+              "Gyro magnitude under which an IMU sample counts as still"),
+    PT_OPTION(level.level_frame_tracks,
+              "Report tracks in the level frame (z up, x the sensor's x turned onto the floor, "
+              "same origin) instead of the sensor frame"),
 };
 
 #undef PT_OPTION

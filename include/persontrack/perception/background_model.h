@@ -20,7 +20,8 @@ namespace persontrack::perception {
 
 struct BackgroundVoxel {
     Eigen::Vector3f centre{0, 0, 0};
-    int pixels = 0;  // member pixels owned at creation (for see-through checks)
+    int pixels = 0;       // member pixels owned at creation (for see-through checks)
+    bool ground = false;  // a floor voxel: on a levelled view it covers a thin slab only
     bool retired = false;
 };
 
@@ -70,6 +71,7 @@ private:
     std::vector<float> dir_x_, dir_y_, dir_z_;  // pixel rays of the sensor
     int live_ = 0;
     int w_ = 0, h_ = 0;
+    float floor_cover_ = 0;  // m, BackgroundParams::floor_cover_m
 };
 
 // The model through its life: built from the first scan (4.2.1), refined by the calibration

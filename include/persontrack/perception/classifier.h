@@ -17,6 +17,10 @@ struct GroundContext {
     float highest_elevation = 0.4f;  // rad, highest beam
     float beam_step = 0.03f;         // rad, widest gap between beams
     int rows = 0;  // image height: an object in the first or last row is cut off (0 = unknown)
+    // A tilted sensor's lowest beam, level frame: elevation (rad) per azimuth bin of 2 pi / size
+    // from -pi; empty for a level sensor (lowest_elevation everywhere).
+    std::vector<float> lowest_elevation_by_az;
+    float lowest_elevation_at(float azimuth) const;
 };
 
 // Shape (4.4.2), always votes: +1 if height, width and length fit a person (and, if the floor is

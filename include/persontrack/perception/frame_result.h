@@ -21,6 +21,19 @@ struct TrackOutput {
     int missed = 0;  // consecutive scans without a person match
 };
 
+// Where the sensor's tilt came from (level_frame.h): the IMU's accelerometer, the floor of the
+// first scan, or nowhere yet.
+enum class TiltSource { None, Imu, Floor };
+const char* to_string(TiltSource source);
+
+// The tilt the pipeline perceives with; pitch positive tips the sensor's +x down (the
+// simulator's sensor.pitch), roll positive lifts +y (sensor.roll).
+struct Tilt {
+    TiltSource source = TiltSource::None;
+    float pitch_deg = 0, roll_deg = 0;
+    bool applied = false;  // the scan is levelled (tilt at least pipeline.level.min_tilt_deg)
+};
+
 struct StageTimings {  // milliseconds
     double voxelize = 0, background = 0, segmentation = 0, classification = 0, tracking = 0,
            total = 0;
@@ -78,6 +91,7 @@ struct FrameResult {
     int background_voxels = 0;  // size of the background model
     bool view_moving = false;   // the sensor's view moves: no tracks until it is still again
     int view_moves = 0;         // times the view began to move since the start
+    Tilt tilt;                  // estimated when the background was built
     DebugFrame debug;           // filled only when PipelineParams::debug
 };
 

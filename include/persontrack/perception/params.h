@@ -72,6 +72,10 @@ struct BackgroundParams {
     // up to ~0.2 m when persons pass in front of it; a walker is past that when confirmed).
     bool hold_unmoved_new_tracks = true;
     float hold_unmoved_radius = 0.2f;  // m
+    // On a levelled view (a tilted sensor, issue 14) a floor voxel makes static only the points
+    // within this height of its centre, not its whole radius_factor * r sphere: looking down,
+    // that sphere swallowed the lower 0.4 m of every person standing on the floor. 0 = sphere.
+    float floor_cover_m = 0.1f;
 };
 
 struct SegmentationParams {
@@ -168,6 +172,20 @@ struct TrackerParams {
     bool match_last_seen = true;
 };
 
+// A tilted sensor: perceive in the gravity-aligned frame of its estimated pitch and roll
+// (level_frame.h, issue 14).
+struct LevelParams {
+    bool enabled = true;         // perceive in the gravity-aligned frame of the estimated tilt
+    float min_tilt_deg = 1.0f;   // a smaller tilt is taken as level: the scan is used as it is
+    bool use_imu = true;         // gravity from the accelerometer when IMU packets arrive
+    bool use_floor = true;       // else from the floor plane of the first scan
+    int imu_min_samples = 5;     // still accelerometer samples needed (100 Hz)
+    float imu_still_dps = 2.0f;  // gyro magnitude under which a sample counts as still
+    // Tracks in the level frame (z up, x the sensor's x on the floor, same origin) instead of
+    // the sensor frame.
+    bool level_frame_tracks = false;
+};
+
 struct PipelineParams {
     std::string preset = "default";  // "default" or "paper"
     float frame_period_s = 0.1f;     // s, from the sensor mode (0.05 at 20 Hz)
@@ -181,6 +199,7 @@ struct PipelineParams {
     float roi_surface_margin = 0.15f;  // m a ROI point must lie in front of the background surface
     bool debug = false;            // fill FrameResult::debug (objects, voxels, votes, point labels)
     ViewMotionParams view_motion;  // telling that the sensor itself moves (view_motion.h)
+    LevelParams level;             // the gravity-aligned frame of a tilted sensor (level_frame.h)
 };
 
 // "paper" reproduces the method as written; "default" is the best-measured configuration.

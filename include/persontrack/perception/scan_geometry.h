@@ -17,6 +17,10 @@ struct ScanGeometry {
     float az_sign = -1;           // azimuth change per column (+1 or -1) * col_step
     float max_row_step = 0;       // rad, widest gap between neighbouring beams
     float az_slack = 0;           // rad, largest pixel azimuth error against its column's nominal
+    // Points are in the level frame of a tilted sensor (level_frame.h); rows and columns are
+    // the sensor's, so a point's beam angles are read after turning it back.
+    bool levelled = false;
+    Eigen::Matrix3f to_sensor = Eigen::Matrix3f::Identity();
 
     bool valid() const { return w > 0 && h > 0; }
     // Column nearest to an azimuth (rad), in [0, w).
@@ -26,6 +30,9 @@ struct ScanGeometry {
     // Half-width in columns of a cone of angular radius `half` rad around elevation `el` rad
     // (azimuth spans widen by 1 / cos(el) off the horizon; all columns if too wide).
     int col_half_window(float half, float el) const;
+    // Beam elevation and azimuth (rad, sensor frame) of the direction to p (perception frame).
+    float elevation_of(const Eigen::Vector3f& p) const;
+    float azimuth_of(const Eigen::Vector3f& p) const;
 };
 
 // Reads the geometry from the per-pixel directions (the same for every scan of a sensor).
