@@ -119,6 +119,7 @@ void BackgroundModel::cover(const ScanGeometry& geom, size_t i, float rho,
     const int hc = geom.col_half_window(half, el);
     const bool all_cols = 2 * hc + 1 >= geom.w;
     const bool slab = b.ground && geom.levelled && floor_cover_ > 0;
+    const float band = std::max(floor_cover_, rho);  // never less than the sphere (real floors)
     for (int r = r0; r <= r1; ++r) {
         for (int dc = all_cols ? 0 : -hc; dc <= (all_cols ? geom.w - 1 : hc); ++dc) {
             int c = all_cols ? dc : col + dc;
@@ -131,7 +132,7 @@ void BackgroundModel::cover(const ScanGeometry& geom, size_t i, float rho,
             if (perp2 > rho2) continue;
             const float hw = std::sqrt(rho2 - perp2);
             float lo = t - hw, hi = t + hw;
-            if (slab && !clip_to_slab(d.z(), b.centre.z(), floor_cover_, lo, hi)) continue;
+            if (slab && !clip_to_slab(d.z(), b.centre.z(), band, lo, hi)) continue;
             add_interval(slots_[p], lo, hi);
         }
     }
