@@ -109,6 +109,10 @@ pipeline:
     # hold_unmoved_new_tracks: true
     # The radius of hold_unmoved_new_tracks (m; 0 <= x <= 1000)
     # hold_unmoved_radius: 0.2
+    # On a levelled view (a tilted sensor) a floor voxel makes static only the points within
+    # this height of its centre, not its whole radius_factor * r sphere, which swallowed the
+    # lower legs of persons seen from above. 0 = the sphere (m; 0 <= x <= 1000)
+    # floor_cover_m: 0.1
   segmentation:
     # Added to w_D (eq. 4.1) so voxels separated by one beam gap link (m; 0 <= x <= 1000)
     # link_margin: 0.1
@@ -268,6 +272,23 @@ pipeline:
   # roi_surface_margin: 0.15
   # Fill FrameResult::debug (objects, voxels, votes, point labels)
   # debug: false
+  level:
+    # Perceive a tilted sensor's scans in the gravity-aligned frame of its estimated pitch and
+    # roll (IMU, else the floor), so heights and floor contact hold
+    # enabled: true
+    # A smaller estimated tilt is taken as level: the scan is used as it is (deg; 0 <= x <= 90)
+    # min_tilt_deg: 1.0
+    # Tilt from the IMU's accelerometer, averaged while still
+    # use_imu: true
+    # Without IMU packets, tilt from the floor plane found in the first scan
+    # use_floor: true
+    # Still accelerometer samples needed for an IMU tilt (100 Hz) (samples; 1 <= x <= 1000000)
+    # imu_min_samples: 5
+    # Gyro magnitude under which an IMU sample counts as still (deg/s; 0 <= x <= 1000)
+    # imu_still_dps: 2.0
+    # Report tracks in the level frame (z up, x the sensor's x turned onto the floor, same
+    # origin) instead of the sensor frame
+    # level_frame_tracks: false
 
 output:
   tcp:
