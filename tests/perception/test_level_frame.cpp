@@ -34,9 +34,9 @@ perception::ImuReading still_reading(const sim::SensorSpec& s, uint64_t t_ns) {
     const sim::V3 a = sim::sensor_accel_g(s, 0.0);
     perception::ImuReading r;
     r.time_ns = t_ns;
-    r.accel_g[0] = float(a.x);
-    r.accel_g[1] = float(a.y);
-    r.accel_g[2] = float(a.z);
+    r.accel_g[0] = float(a.x());
+    r.accel_g[1] = float(a.y());
+    r.accel_g[2] = float(a.z());
     return r;
 }
 
