@@ -4,6 +4,8 @@
 #include <sys/wait.h>
 
 #include <catch2/catch.hpp>
+
+#include <filesystem>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -71,7 +73,13 @@ TEST_CASE("sim --random --metadata simulates the user's sensor in the drawn scen
     REQUIRE(run("sim --random 5 --metadata " + meta + " --write-scenario " + p("m.yaml") +
                     " --out " + p("m.pcap") + " --meta-out " + p("m.json") + " --frames 1",
                 dir) == kExitOk);
-    CHECK(slurp(dir / "m.yaml").find("metadata: " + meta) != std::string::npos);
+    // The scenario names the user's file (maybe by another spelling of its path).
+    const std::string yaml = slurp(dir / "m.yaml");
+    const auto at = yaml.find("metadata: ");
+    REQUIRE(at != std::string::npos);
+    const auto start = at + std::string("metadata: ").size();
+    const std::string named = yaml.substr(start, yaml.find('\n', start) - start);
+    CHECK(std::filesystem::equivalent(named, meta));
     CHECK(slurp(dir / "m.json").find("\"prod_line\": \"OS-2-128\"") != std::string::npos);
     CHECK(run("sim --random 5 --metadata " + p("none.json") + " --write-scenario " + p("n.yaml"),
               dir) == kExitNoInput);

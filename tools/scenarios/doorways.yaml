@@ -1,5 +1,5 @@
 # Zone counting (docs/zones.md): three people go in and out through the north and south
-# doorways and cross the middle of the room again and again; tools/scenarios/doorways.zones.yaml
+# doorways and cross the middle of the room again and again; tools/zones/doorways.zones.yaml
 # holds the lines and the area scored by `persontrack eval --zones`.
 name: doorways
 description: three people leave and come back through both doorways, crossing mid-room often
