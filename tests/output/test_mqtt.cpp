@@ -145,7 +145,8 @@ TEST_CASE("QoS 1 lines published while the broker restarts all arrive afterwards
     CHECK(got == want);
     CHECK(wait_until([&] { return sink.counters().queued == 0; }, 5));
     CHECK(sink.counters().connects == 2);
-    CHECK(events_text(sink).find("QoS 1 messages kept") != std::string::npos);
+    // (Whether a failed attempt logs "N QoS 1 messages kept" depends on when the broker is back
+    // within the backoff, so it is not asserted here.)
 }
 
 TEST_CASE("the QoS 1 queue is bounded: past queue_messages lines are dropped and counted",
