@@ -10,7 +10,7 @@ namespace persontrack::zones {
 
 // Where in the stream an event happened: the scan it came from.
 struct FrameRef {
-    uint16_t frame_id = 0;
+    uint32_t frame_id = 0;
     uint64_t sensor_time_ns = 0;
     uint64_t host_time_ns = 0;
 };

@@ -109,7 +109,7 @@ Scene capture_scene(const RenderOptions& o) {
     const auto lut = ouster::make_xyz_lut(in.info);
     bool found = false;
     int first = -1, last = -1;
-    uint16_t frame_id = 0;
+    uint32_t frame_id = 0;
     io::CaptureCallbacks cb;
     cb.on_scan = [&](const ouster::LidarScan& scan) {
         if (first < 0) first = scan.frame_id;
