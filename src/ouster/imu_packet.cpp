@@ -41,7 +41,7 @@ bool read_measurement(const uint8_t* m, ImuSample& s) {
     std::memcpy(v, m + 12, sizeof v);
     for (int i = 0; i < 3; ++i) {
         s.accel_g[i] = float(v[i] / kStandardGravity);
-        s.gyro_dps[i] = float(v[3 + i] * 180.0 / 3.14159265358979323846);
+        s.gyro_dps[i] = float(v[3 + i] * 180.0 / kPi<double>);
     }
     return true;
 }

@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "persontrack/numeric.h"
 #include "persontrack/ouster/sensor_info.h"
 
 namespace persontrack::ouster {
@@ -22,7 +23,7 @@ struct ImuSample {
     float gyro_dps[3] = {0, 0, 0};
 
     double accel_mps2(int axis) const { return accel_g[axis] * kStandardGravity; }
-    double gyro_radps(int axis) const { return gyro_dps[axis] * 3.14159265358979323846 / 180.0; }
+    double gyro_radps(int axis) const { return gyro_dps[axis] * kPi<double> / 180.0; }
 };
 
 // nullopt when the size is not 48 bytes.
