@@ -70,6 +70,8 @@ endfunction()
 persontrack_layer(pt_ouster ouster nlohmann_json::nlohmann_json OpenSSL::Crypto Boost::boost Eigen3::Eigen)
 persontrack_layer(pt_io io pt_ouster PkgConfig::PCAP Boost::boost Threads::Threads)
 persontrack_layer(pt_perception perception pt_ouster Eigen3::Eigen)
+# The range's square root vectorises only without errno (its argument is never negative).
+set_source_files_properties(src/perception/scan_points.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 persontrack_layer(pt_sim sim pt_io pt_ouster yaml-cpp Eigen3::Eigen PNG::PNG nlohmann_json::nlohmann_json)
 persontrack_layer(pt_eval eval pt_perception pt_zones nlohmann_json::nlohmann_json)  # score.cpp assigns with perception/assignment.h
 persontrack_layer(pt_output output pt_perception Boost::boost nlohmann_json::nlohmann_json Threads::Threads

@@ -16,15 +16,13 @@ perception::PipelineParams params_for_sensor(perception::PipelineParams params,
 }
 
 ScanTracker::ScanTracker(const ouster::SensorInfo& info, const perception::PipelineParams& params)
-    : pipeline_(params),
-      lut_(ouster::make_xyz_lut(info)),
-      pixel_shift_by_row_(info.pixel_shift_by_row) {}
+    : pipeline_(params), lut_(perception::make_point_lut(info)) {}
 
 TrackedScan ScanTracker::track(const ouster::LidarScan& scan, const StampFn& stamp,
                                const PrepareFn& prepare) {
     using Steady = std::chrono::steady_clock;
     const auto t0 = Steady::now();
-    perception::make_scan_points(scan, lut_, pixel_shift_by_row_, points_);
+    perception::make_scan_points(scan, lut_, points_);
     TrackedScan out;
     out.result = pipeline_.process(points_);
     out.processing_s = std::chrono::duration<double>(Steady::now() - t0).count();
@@ -36,8 +34,7 @@ TrackedScan ScanTracker::track(const ouster::LidarScan& scan, const StampFn& sta
 
 void ScanTracker::set_geometry(const ouster::SensorInfo& info,
                                const perception::PipelineParams& params) {
-    lut_ = ouster::make_xyz_lut(info);
-    pixel_shift_by_row_ = info.pixel_shift_by_row;
+    lut_ = perception::make_point_lut(info);
     pipeline_.reset();
     pipeline_.set_params(params);
 }

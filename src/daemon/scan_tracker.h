@@ -8,10 +8,10 @@
 
 #include "persontrack/ouster/lidar_scan.h"
 #include "persontrack/ouster/sensor_info.h"
-#include "persontrack/ouster/xyz_lut.h"
 #include "persontrack/perception/frame_result.h"
 #include "persontrack/perception/params.h"
 #include "persontrack/perception/pipeline.h"
+#include "persontrack/perception/point_lut.h"
 #include "persontrack/perception/scan_points.h"
 
 namespace persontrack::daemon {
@@ -60,8 +60,7 @@ public:
 
 private:
     perception::Pipeline pipeline_;
-    ouster::XYZLut lut_;
-    std::vector<int> pixel_shift_by_row_;
+    perception::PointLut lut_;
     perception::ScanPoints points_;
 };
 

@@ -11,6 +11,13 @@ namespace {
 constexpr double kRangeUnit = 0.001;  // metres per range count (mm)
 }  // namespace
 
+double beam_offset_mm(const SensorInfo& info) {
+    const Mat4& b = info.beam_to_lidar_transform;
+    const double bx = b(0, 3), bz = b(2, 3);
+    // The SDK uses the x/z norm of the beam offset only when there is a z component.
+    return bz != 0.0 ? std::sqrt(bx * bx + bz * bz) : bx;
+}
+
 XYZLut make_xyz_lut(const SensorInfo& info) {
     XYZLut lut;
     lut.w = info.columns_per_frame;
@@ -24,8 +31,7 @@ XYZLut make_xyz_lut(const SensorInfo& info) {
 
     const Mat4& b = info.beam_to_lidar_transform;
     const double bx = b(0, 3), bz = b(2, 3);
-    // The SDK uses the x/z norm of the beam offset only when there is a z component.
-    const double beam_dist_mm = bz != 0.0 ? std::sqrt(bx * bx + bz * bz) : bx;
+    const double beam_dist_mm = beam_offset_mm(info);
     const Mat4& t = info.lidar_to_sensor_transform;
     const double azimuth_radians = 2.0 * kPi<double> / w;
 

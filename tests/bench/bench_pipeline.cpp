@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "persontrack/ouster/xyz_lut.h"
+#include "persontrack/perception/point_lut.h"
 #include "persontrack/perception/pipeline.h"
 #include "persontrack/sim/simulator.h"
 
@@ -21,12 +21,12 @@ std::vector<perception::ScanPoints> scans_of(const std::string& scenario, int fi
         sim::load_scenario(std::string(PT_SOURCE_DIR) + "/tools/scenarios/" + scenario + ".yaml"),
         1);
     period = float(s.frame_period_s());
-    const auto lut = ouster::make_xyz_lut(s.info());
+    const auto lut = perception::make_point_lut(s.info());
     std::vector<perception::ScanPoints> out(static_cast<size_t>(n));
     sim::SimFrame f;
     for (int i = 0; i < n; ++i) {
         s.frame(first + i, f);
-        perception::make_scan_points(f.scan, lut, s.info().pixel_shift_by_row, out[size_t(i)]);
+        perception::make_scan_points(f.scan, lut, out[size_t(i)]);
     }
     return out;
 }

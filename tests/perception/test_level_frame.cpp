@@ -7,7 +7,7 @@
 #include <cmath>
 #include <string>
 
-#include "persontrack/ouster/xyz_lut.h"
+#include "persontrack/perception/point_lut.h"
 #include "persontrack/perception/level_frame.h"
 #include "persontrack/perception/pipeline.h"
 #include "persontrack/perception/supervoxel.h"
@@ -44,7 +44,7 @@ perception::ImuReading still_reading(const sim::SensorSpec& s, uint64_t t_ns) {
 // readings of the scenario's mount (10 per 10 Hz scan) go in before each scan, as replay does.
 struct TiltRun {
     sim::Simulator sim;
-    ouster::XYZLut lut;
+    perception::PointLut lut;
     perception::Pipeline pipe;
     sim::SimFrame frame;
     perception::ScanPoints points;
@@ -53,7 +53,7 @@ struct TiltRun {
 
     TiltRun(const std::string& name, perception::PipelineParams p)
         : sim(sim::load_scenario(test_scenario(name)), 1),
-          lut(ouster::make_xyz_lut(sim.info())),
+          lut(perception::make_point_lut(sim.info())),
           pipe((p.frame_period_s = float(sim.frame_period_s()), p)) {}
 
     perception::FrameResult step(int index, bool imu) {
@@ -62,7 +62,7 @@ struct TiltRun {
                 pipe.add_imu(
                     still_reading(sim.scenario().sensor, uint64_t(index * 10 + k) * 10000000));
         sim.frame(index, frame);
-        perception::make_scan_points(frame.scan, lut, sim.info().pixel_shift_by_row, points);
+        perception::make_scan_points(frame.scan, lut, points);
         return pipe.process(points);
     }
 
@@ -185,12 +185,12 @@ TEST_CASE("a level mount stays as it is: the tilt is measured as level, the scan
         sim::load_scenario(
             (pt_test::source_dir() / "tools" / "scenarios" / "baseline.yaml").string()),
         1);
-    const ouster::XYZLut lut = ouster::make_xyz_lut(sim.info());
+    const perception::PointLut lut = perception::make_point_lut(sim.info());
     perception::Pipeline pipe(perception::preset_params("default"));
     sim::SimFrame frame;
     perception::ScanPoints points;
     sim.frame(0, frame);
-    perception::make_scan_points(frame.scan, lut, sim.info().pixel_shift_by_row, points);
+    perception::make_scan_points(frame.scan, lut, points);
     const perception::FrameResult r = pipe.process(points);
     // A floor estimate, when there is one, says level within the degree under which the scan is
     // used as it is.

@@ -5,7 +5,7 @@
 
 #include "persontrack/io/pcap_scans.h"
 #include "persontrack/ouster/metadata.h"
-#include "persontrack/ouster/xyz_lut.h"
+#include "persontrack/perception/point_lut.h"
 #include "persontrack/perception/pipeline.h"
 #include "persontrack/perception/supervoxel.h"
 #include "scene_helpers.h"
@@ -20,11 +20,11 @@ namespace {
 bool first_scan(const std::string& base, ScanPoints& out) {
     const auto dir = pt_test::samples_dir();
     const auto info = ouster::load_metadata((dir / (base + ".json")).string());
-    const auto lut = ouster::make_xyz_lut(info);
+    const auto lut = perception::make_point_lut(info);
     bool got = false;
     io::CaptureCallbacks cb;
     cb.on_scan = [&](const ouster::LidarScan& scan) {
-        make_scan_points(scan, lut, info.pixel_shift_by_row, out);
+        make_scan_points(scan, lut, out);
         got = true;
         return false;
     };

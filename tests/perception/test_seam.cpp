@@ -5,7 +5,7 @@
 #include <set>
 #include <string>
 
-#include "persontrack/ouster/xyz_lut.h"
+#include "persontrack/perception/point_lut.h"
 #include "persontrack/perception/pipeline.h"
 #include "persontrack/sim/simulator.h"
 #include "support/paths.h"
@@ -20,7 +20,7 @@ TEST_CASE("a person crossing the image seam stays one object with one track id",
         sim::load_scenario(
             (pt_test::source_dir() / "tests" / "scenarios" / "seam-circle.yaml").string()),
         1);
-    const ouster::XYZLut lut = ouster::make_xyz_lut(sim.info());
+    const perception::PointLut lut = perception::make_point_lut(sim.info());
     auto params = perception::preset_params("default");
     params.debug = true;
     perception::Pipeline pipe(params);
@@ -32,7 +32,7 @@ TEST_CASE("a person crossing the image seam stays one object with one track id",
     std::set<uint32_t> ids;
     for (int i = 0; i < 200; ++i) {
         sim.frame(i, frame);
-        perception::make_scan_points(frame.scan, lut, sim.info().pixel_shift_by_row, points);
+        perception::make_scan_points(frame.scan, lut, points);
         const perception::FrameResult r = pipe.process(points);
         const size_t mid = size_t(points.h / 2) * w;
         const double seam = std::atan2(points.dir_y[mid], points.dir_x[mid]);

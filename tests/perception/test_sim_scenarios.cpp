@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "persontrack/ouster/destagger.h"
-#include "persontrack/ouster/xyz_lut.h"
+#include "persontrack/perception/point_lut.h"
 #include "persontrack/perception/pipeline.h"
 #include "persontrack/sim/simulator.h"
 #include "support/paths.h"
@@ -27,19 +27,19 @@ perception::PipelineParams at_period(perception::PipelineParams p, double period
 // Drives frames [0, frames) of a scenario through make_scan_points + Pipeline, as replay does.
 struct SimRun {
     sim::Simulator sim;
-    ouster::XYZLut lut;
+    perception::PointLut lut;
     perception::Pipeline pipe;
     sim::SimFrame frame;
     perception::ScanPoints points;
 
     SimRun(const std::string& name, perception::PipelineParams params)
         : sim(sim::load_scenario(scenario_file(name)), 1),
-          lut(ouster::make_xyz_lut(sim.info())),
+          lut(perception::make_point_lut(sim.info())),
           pipe(at_period(params, sim.frame_period_s())) {}
 
     perception::FrameResult step(int index) {
         sim.frame(index, frame);
-        perception::make_scan_points(frame.scan, lut, sim.info().pixel_shift_by_row, points);
+        perception::make_scan_points(frame.scan, lut, points);
         return pipe.process(points);
     }
 };

@@ -9,7 +9,7 @@
 #include "persontrack/io/pcap_scans.h"
 #include "persontrack/ouster/imu_packet.h"
 #include "persontrack/ouster/metadata.h"
-#include "persontrack/ouster/xyz_lut.h"
+#include "persontrack/perception/point_lut.h"
 #include "persontrack/perception/pipeline.h"
 #include "persontrack/perception/view_motion.h"
 #include "persontrack/sim/simulator.h"
@@ -190,7 +190,7 @@ struct FrameLog {
 std::vector<FrameLog> run_pipeline(sim::Scenario sc, PipelineParams params, bool imu,
                                    int frames = -1) {
     sim::Simulator s(std::move(sc), 1);
-    const auto lut = ouster::make_xyz_lut(s.info());
+    const auto lut = perception::make_point_lut(s.info());
     params.frame_period_s = float(s.frame_period_s());
     Pipeline pipe(params);
     sim::SimFrame f;
@@ -203,7 +203,7 @@ std::vector<FrameLog> run_pipeline(sim::Scenario sc, PipelineParams params, bool
             for (const auto& d : s.datagrams(f))
                 if (auto smp = ouster::parse_imu_packet(d.payload.data(), d.payload.size()))
                     pipe.add_imu(imu_reading(*smp));
-        make_scan_points(f.scan, lut, s.info().pixel_shift_by_row, points);
+        make_scan_points(f.scan, lut, points);
         out.push_back({pipe.process(points), f.truth});
     }
     return out;
@@ -337,7 +337,7 @@ TEST_CASE("real capture of a moving sensor: no person at any scan, the motion is
     PT_REQUIRE_SAMPLES();
     const auto dir = pt_test::samples_dir() / "sdk-tests";
     const auto info = ouster::load_metadata((dir / "OS-1-128_v2.3.0_1024x10.json").string());
-    const auto lut = ouster::make_xyz_lut(info);
+    const auto lut = perception::make_point_lut(info);
     auto replay = [&](PipelineParams params, bool imu) {
         params.frame_period_s = 0.1f;
         Pipeline pipe(params);
@@ -349,7 +349,7 @@ TEST_CASE("real capture of a moving sensor: no person at any scan, the motion is
                 pipe.add_imu(imu_reading(s));
             };
         cb.on_scan = [&](const ouster::LidarScan& scan) {
-            make_scan_points(scan, lut, info.pixel_shift_by_row, points);
+            make_scan_points(scan, lut, points);
             out.push_back(pipe.process(points));
             return true;
         };
@@ -399,7 +399,7 @@ TEST_CASE("measure view motion shares on the suite", "[.measure]") {
                  : (pt_test::source_dir() / "tools" / "scenarios" / (std::string(name) + ".yaml"))
                        .string();
         sim::Simulator s(sim::load_scenario(path), 1);
-        const auto lut = ouster::make_xyz_lut(s.info());
+        const auto lut = perception::make_point_lut(s.info());
         sim::SimFrame f;
         ScanPoints points;
         ViewMotion vm;
@@ -407,7 +407,7 @@ TEST_CASE("measure view motion shares on the suite", "[.measure]") {
         int moving = 0;
         for (int i = 0; i < s.frame_count(); ++i) {
             s.frame(i, f);
-            make_scan_points(f.scan, lut, s.info().pixel_shift_by_row, points);
+            make_scan_points(f.scan, lut, points);
             const auto v = vm.update(points.range_m);
             if (mine && (v.moving || v.changed_share > 0.05f))
                 WARN(name << " " << i << " ref " << v.changed_share << " step " << v.step_share

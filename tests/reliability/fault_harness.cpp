@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "persontrack/ouster/packet_format.h"
-#include "persontrack/ouster/xyz_lut.h"
+#include "persontrack/perception/point_lut.h"
 #include "persontrack/perception/params.h"
 #include "persontrack/perception/pipeline.h"
 #include "persontrack/perception/scan_points.h"
@@ -66,7 +66,7 @@ Run run(const Recording& rec, const std::vector<Packet>& packets,
     perception::Pipeline pipeline(params);
     ouster::ScanBatcher batcher(rec.info);
     const ouster::PacketFormat& pf = batcher.format();
-    const ouster::XYZLut lut = ouster::make_xyz_lut(rec.info);
+    const perception::PointLut lut = perception::make_point_lut(rec.info);
     perception::ScanPoints points;
     ouster::LidarScan scan;
     std::map<std::pair<uint64_t, uint16_t>, int> frame_of;  // (epoch, frame_id) -> frame index
@@ -79,7 +79,7 @@ Run run(const Recording& rec, const std::vector<Packet>& packets,
             ++r.unknown_frames;
             return;
         }
-        perception::make_scan_points(s, lut, rec.info.pixel_shift_by_row, points);
+        perception::make_scan_points(s, lut, points);
         const perception::FrameResult res = pipeline.process(points);
         eval::TrackFrame tf;
         tf.frame_id = rec.truth[size_t(it->second)].frame_id;

@@ -19,6 +19,9 @@ struct XYZLut {
     std::vector<float> offset_f;
 };
 
+// Distance from the lidar axis to the beam origin in mm (range counts), as the SDK takes it.
+double beam_offset_mm(const SensorInfo& info);
+
 // Sensor frame (lidar_to_sensor_transform applied), as the SDK's make_xyz_lut(info, false).
 XYZLut make_xyz_lut(const SensorInfo& info);
 

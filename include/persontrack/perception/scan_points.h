@@ -5,8 +5,7 @@
 #include <vector>
 
 #include "persontrack/ouster/lidar_scan.h"
-#include "persontrack/ouster/sensor_info.h"
-#include "persontrack/ouster/xyz_lut.h"
+#include "persontrack/perception/point_lut.h"
 
 namespace persontrack::perception {
 
@@ -24,12 +23,15 @@ struct ScanPoints {
     // Unit beam direction per pixel (also where there is no return): the perception layer finds
     // neighbours and background intervals along these rays. range_m is |(x, y, z)|.
     std::vector<float> dir_x, dir_y, dir_z;
+    // The PointLut id whose rays dir_* hold (0: none): make_scan_points copies them only when
+    // the LUT changes. Code that writes dir_* itself leaves it 0 (resize() sets it so).
+    uint64_t rays_from = 0;
 
     void resize(int width, int height);  // sizes every array, zeroes the point data
 };
 
-// Converts a decoded scan with the sensor's lookup table (and pixel shifts for destaggering).
-void make_scan_points(const ouster::LidarScan& scan, const ouster::XYZLut& lut,
-                      const std::vector<int>& pixel_shift_by_row, ScanPoints& out);
+// Converts a decoded scan with the sensor's point geometry (make_point_lut). A scan the LUT does
+// not fit (other mode, no range) gives range 0 everywhere.
+void make_scan_points(const ouster::LidarScan& scan, const PointLut& lut, ScanPoints& out);
 
 }  // namespace persontrack::perception

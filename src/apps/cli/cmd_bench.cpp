@@ -18,9 +18,9 @@
 #include "persontrack/io/pcap_scans.h"
 #include "persontrack/ouster/metadata.h"
 #include "persontrack/ouster/scan_batcher.h"
-#include "persontrack/ouster/xyz_lut.h"
 #include "persontrack/perception/pcl_baseline.h"
 #include "persontrack/perception/pipeline.h"
+#include "persontrack/perception/point_lut.h"
 #include "persontrack/sim/scenario.h"
 #include "persontrack/sim/simulator.h"
 
@@ -58,25 +58,26 @@ int feed_scenario(const BenchCliOptions& c, float& period, const ScanSink& each)
     sim::Simulator simulator(sim::load_scenario(c.input), 1);
     const ouster::SensorInfo& info = simulator.info();
     period = float(simulator.frame_period_s());
-    const ouster::XYZLut lut = ouster::make_xyz_lut(info);
+    const perception::PointLut lut = perception::make_point_lut(info);
     const int n =
         c.frames >= 0 ? std::min(c.frames, simulator.frame_count()) : simulator.frame_count();
     sim::SimFrame f;
     perception::ScanPoints points;
     ouster::LidarScan scan;
+    // One batcher for the run, as the daemon has: its buffers are made once, not per scan.
+    ouster::ScanBatcher batcher(info);
     for (int i = 0; i < n; ++i) {
         simulator.frame(i, f);
         const auto dgrams = simulator.datagrams(f);
         // Decode as the daemon does: lidar packets -> scan batcher -> destaggered points.
         const auto t0 = Clock::now();
-        ouster::ScanBatcher batcher(info);
         bool got = false;
         for (const auto& d : dgrams)
             if (d.dst_port == info.udp_port_lidar)
                 got = batcher.add(d.payload.data(), d.payload.size(), scan) || got;
         if (!got) got = batcher.flush(scan);
         if (!got) continue;
-        perception::make_scan_points(scan, lut, info.pixel_shift_by_row, points);
+        perception::make_scan_points(scan, lut, points);
         if (!each(points, ms_since(t0))) break;
     }
     return kExitOk;
@@ -86,7 +87,7 @@ int feed_pcap(const BenchCliOptions& c, float& period, const ScanSink& each) {
     const CaptureInput in = open_capture(c.input, c.meta);
     const ouster::SensorInfo& info = in.info;
     period = 1.f / float(std::max(info.frames_per_second, 1));
-    const ouster::XYZLut lut = ouster::make_xyz_lut(info);
+    const perception::PointLut lut = perception::make_point_lut(info);
     // Packets are read into memory first so the decode time excludes file reading.
     std::vector<std::vector<uint8_t>> packets;
     io::PcapReader reader(c.input);
@@ -99,7 +100,7 @@ int feed_pcap(const BenchCliOptions& c, float& period, const ScanSink& each) {
     int emitted = 0;
     auto t0 = Clock::now();
     auto emit = [&]() {
-        perception::make_scan_points(scan, lut, info.pixel_shift_by_row, points);
+        perception::make_scan_points(scan, lut, points);
         ++emitted;
         const bool more = each(points, ms_since(t0));
         t0 = Clock::now();

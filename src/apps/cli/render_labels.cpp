@@ -13,7 +13,7 @@
 #include "persontrack/exit_codes.h"
 #include "persontrack/io/pcap_scans.h"
 #include "persontrack/ouster/metadata.h"
-#include "persontrack/ouster/xyz_lut.h"
+#include "persontrack/perception/point_lut.h"
 #include "persontrack/perception/pipeline.h"
 #include "persontrack/sim/simulator.h"
 #include "scene_picture.h"
@@ -37,12 +37,12 @@ int feed_scenario(const LabelRenderOptions& o, float& period, const ScanFn& each
     require_file(o.input);
     sim::Simulator simulator(sim::load_scenario(o.input), o.seed);
     period = float(simulator.frame_period_s());
-    const auto lut = ouster::make_xyz_lut(simulator.info());
+    const auto lut = perception::make_point_lut(simulator.info());
     sim::SimFrame f;
     perception::ScanPoints points;
     for (int i = 0; i < simulator.frame_count(); ++i) {
         simulator.frame(i, f);
-        perception::make_scan_points(f.scan, lut, simulator.info().pixel_shift_by_row, points);
+        perception::make_scan_points(f.scan, lut, points);
         if (!each(points, &f.truth)) break;
     }
     return simulator.frame_count();
@@ -52,11 +52,11 @@ void feed_capture(const LabelRenderOptions& o, float& period, const ScanFn& each
     const CaptureInput in = open_capture(o.input, o.meta);
     const ouster::SensorInfo& info = in.info;
     period = 1.f / float(std::max(info.frames_per_second, 1));
-    const auto lut = ouster::make_xyz_lut(info);
+    const auto lut = perception::make_point_lut(info);
     perception::ScanPoints points;
     io::CaptureCallbacks cb;
     cb.on_scan = [&](const ouster::LidarScan& scan) {
-        perception::make_scan_points(scan, lut, info.pixel_shift_by_row, points);
+        perception::make_scan_points(scan, lut, points);
         return each(points, nullptr);
     };
     judge_decoding("render", in, io::decode_capture(in.pcap, in.info, cb, in.lidar_port));
