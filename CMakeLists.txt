@@ -76,6 +76,12 @@ persontrack_layer(pt_sim sim pt_io pt_ouster yaml-cpp Eigen3::Eigen PNG::PNG nlo
 persontrack_layer(pt_eval eval pt_perception pt_zones nlohmann_json::nlohmann_json)  # score.cpp assigns with perception/assignment.h
 persontrack_layer(pt_output output pt_perception Boost::boost nlohmann_json::nlohmann_json Threads::Threads
                   PkgConfig::MOSQUITTO)
+# The live view's page, embedded (docs/live-view.md): the HTML becomes a string in pt_output.
+set(pt_live_page "${CMAKE_SOURCE_DIR}/src/output/live_page.html")
+file(READ "${pt_live_page}" PT_LIVE_PAGE)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${pt_live_page}")
+configure_file(src/output/live_page.cpp.in "${CMAKE_BINARY_DIR}/generated/live_page.cpp" @ONLY)
+target_sources(pt_output PRIVATE "${CMAKE_BINARY_DIR}/generated/live_page.cpp")
 # Zones, lines, counters and the site frame (docs/zones.md); below the daemon and eval.
 persontrack_layer(pt_zones zones pt_output pt_perception yaml-cpp nlohmann_json::nlohmann_json
                   SQLite::SQLite3)
@@ -187,6 +193,11 @@ if(PERSONTRACK_TESTS)
     add_test(NAME "code: check-function-size self-test"
              COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/tools/check-function-size --self-test)
   endif()
+  # The live view in headless chromium (tests/browser/run): 77 = skipped (no chromium or npm).
+  add_test(NAME "browser: live view in headless chromium"
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/browser/run ${CMAKE_BINARY_DIR})
+  set_tests_properties("browser: live view in headless chromium" PROPERTIES SKIP_RETURN_CODE 77
+                       TIMEOUT 600 RUN_SERIAL TRUE)
   # test_ouster reads `persontrack dump --format pcd` back with PCL's own reader (by file, as the
   # baseline links PCL: the imported targets drag VTK in).
   if(TARGET test_ouster)

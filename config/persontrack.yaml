@@ -303,6 +303,16 @@ output:
     disconnect_dropped: 1000
     # Kernel send buffer per client (SO_SNDBUF); with queue_lines it bounds memory per client.
     send_buffer_bytes: 262144
+  http:
+    # The live view (docs/live-view.md): a page drawing what the sensor sees, /metrics for
+    # Prometheus and a WebSocket, all read-only. Empty disables; keep it on loopback and reach
+    # it through an SSH tunnel or a reverse proxy with authentication.
+    # listen: "127.0.0.1:7680"
+    listen: ""
+    # Frames a second each browser gets at most; a slow one gets fewer, never slows the daemon.
+    max_fps: 10
+    # Browsers at once; more are refused (HTTP 503, counted in STATUS http.refused).
+    max_clients: 8
   udp:
     # Datagram destinations, unicast or multicast: ["192.0.2.10:7601", "[ff02::1]:7601"].
     destinations: []

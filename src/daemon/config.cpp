@@ -218,7 +218,7 @@ std::vector<std::string> restart_keys_changed(const DaemonConfig& running,
                                               const DaemonConfig& fresh) {
     const auto restart_only = [](const std::string& key) {
         return key.rfind("sensor.", 0) == 0 || key.rfind("site.", 0) == 0 ||
-               key == "output.tcp.listen" ||
+               key == "output.tcp.listen" || key.rfind("output.http.", 0) == 0 ||
                key == "output.tcp.send_buffer_bytes";
     };
     // A key unset on one side has its default there: compare what each side says, or "".

@@ -60,6 +60,9 @@ std::vector<Key> daemon_keys() {
     static std::string& (*listen)(DaemonConfig&) = [](DaemonConfig& c) -> std::string& {
         return c.output.tcp.listen;
     };
+    static std::string& (*http_listen)(DaemonConfig&) = [](DaemonConfig& c) -> std::string& {
+        return c.output.http.listen;
+    };
     return {
         {"sensor.host", string_key(PT_FIELD(sensor.host))},
         {"sensor.metadata",
@@ -85,6 +88,9 @@ std::vector<Key> daemon_keys() {
          int_key(PT_FIELD(output.tcp.disconnect_dropped), 1, 100000000)},
         {"output.tcp.send_buffer_bytes",
          int_key(PT_FIELD(output.tcp.send_buffer_bytes), 4096, 1 << 28)},
+        {"output.http.listen", endpoint_key(http_listen, true)},
+        {"output.http.max_fps", int_key(PT_FIELD(output.http.max_fps), 1, 100)},
+        {"output.http.max_clients", int_key(PT_FIELD(output.http.max_clients), 1, 256)},
         {"output.udp.destinations",
          [](DaemonConfig& c, const YAML::Node& n, const Place& p) {
              auto list = read_string_list(n, p);

@@ -18,6 +18,7 @@
 #include "persontrack/exit_codes.h"
 #include "persontrack/ouster/metadata.h"
 #include "persontrack/output/file_sink.h"
+#include "persontrack/output/live_page.h"
 #include "persontrack/output/udp_publisher.h"
 
 namespace persontrack::daemon {
@@ -79,6 +80,7 @@ void Daemon::State::teardown() {
     if (s.input_thread.joinable()) s.input_thread.join();
     if (s.refetch_thread.joinable()) s.refetch_thread.join();
     if (s.worker_thread.joinable()) s.worker_thread.join();
+    s.http.reset();  // viewers closed; its thread ends
     if (s.tcp) {
         s.tcp->shutdown();
         for (int i = 0; i < 100 && s.tcp->counters().clients > 0; ++i)
@@ -170,6 +172,24 @@ void check_outputs(const DaemonConfig& config, const std::string& prod_sn) {
 
 }  // namespace
 
+// output.http: the live view's server on its own thread (docs/live-view.md).
+void Daemon::State::start_http() {
+    State& s = *this;
+    const HttpConfig& h = s.config.output.http;
+    if (h.listen.empty()) return;
+    output::HttpServerOptions o;
+    o.listen = h.listen;
+    o.max_fps = h.max_fps;
+    o.max_clients = h.max_clients;
+    o.send_buffer_bytes = s.config.output.tcp.send_buffer_bytes;
+    try {
+        s.http = std::make_unique<output::HttpServer>(o, output::live_page_html());
+    } catch (const std::exception& e) {
+        throw DaemonError(e.what(), kExitIoErr);
+    }
+    spdlog::info("live view on http://{} (port {})", h.listen, s.http->port());
+}
+
 void Daemon::start() {
     State& s = *state_;
     if (s.started_threads) return;
@@ -190,6 +210,7 @@ void Daemon::start() {
         }
         spdlog::info("track stream on tcp {} (port {})", o.listen, s.tcp->port());
     }
+    s.start_http();
     s.start_input();  // throws DaemonError on a socket that cannot be bound
     s.io_out_work.emplace(s.io_out.get_executor());
     s.output_thread = std::thread([&s] {
@@ -265,6 +286,7 @@ bool Daemon::wait_stopped(double timeout_s) {
 void Daemon::reload() { state_->reload_requested = true; }
 
 uint16_t Daemon::tcp_port() const { return state_->tcp ? state_->tcp->port() : 0; }
+uint16_t Daemon::http_port() const { return state_->http ? state_->http->port() : 0; }
 uint16_t Daemon::lidar_port() const { return state_->lidar_rx ? state_->lidar_rx->port() : 0; }
 uint16_t Daemon::imu_port() const { return state_->imu_rx ? state_->imu_rx->port() : lidar_port(); }
 

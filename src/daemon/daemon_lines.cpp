@@ -133,6 +133,13 @@ std::string daemon_status_line(const StatusInputs& s) {
         j["mqtt"] = {{"connected", s.mqtt->connected}, {"published", s.mqtt->published},
                      {"dropped", s.mqtt->dropped},     {"queued", s.mqtt->queued},
                      {"connects", s.mqtt->connects},   {"connect_errors", s.mqtt->connect_errors}};
+    if (s.http)
+        j["http"] = {{"viewers", s.http->viewers},
+                     {"refused", s.http->refused},
+                     {"requests", s.http->requests},
+                     {"frames_sent", s.http->frames_sent},
+                     {"frames_skipped", s.http->frames_skipped},
+                     {"viewers_dropped_slow", s.http->viewers_dropped_slow}};
     return j.dump();
 }
 

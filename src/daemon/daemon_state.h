@@ -26,6 +26,7 @@
 #include "persontrack/ouster/mode_check.h"
 #include "persontrack/ouster/scan_batcher.h"
 #include "persontrack/ouster/sensor_info.h"
+#include "persontrack/output/http_server.h"
 #include "persontrack/output/tcp_server.h"
 #include "persontrack/perception/frame_result.h"
 
@@ -100,6 +101,7 @@ struct Daemon::State {
     std::optional<WorkGuard> io_out_work;
     std::thread output_thread;
     std::unique_ptr<output::TcpServer> tcp;
+    std::unique_ptr<output::HttpServer> http;  // output.http: its own thread (live view)
     std::mutex version_mutex;
     std::string version;  // the VERSION line new clients get
     // ERROR lines of conditions holding now (key -> line), sent to new clients after VERSION;
@@ -120,6 +122,7 @@ struct Daemon::State {
           queue(static_cast<size_t>(config.sensor.scan_queue)) {}
 
     void teardown();  // daemon.cpp: stop the threads in order, close clients
+    void start_http();  // daemon.cpp: output.http's server, when set
     // daemon_input.cpp
     void start_input();
     void on_lidar(const uint8_t* data, size_t size, uint64_t host_ns);

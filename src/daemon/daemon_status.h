@@ -9,6 +9,7 @@
 
 #include "daemon_state.h"
 #include "persontrack/numeric.h"
+#include "persontrack/output/http_server.h"
 #include "persontrack/output/mqtt_sink.h"
 
 namespace persontrack::daemon {
@@ -27,6 +28,7 @@ struct StatusInputs {
     std::string timestamp_mode, source;
     double last_packet_age_s = 0;  // since the last datagram on the lidar port (or the start)
     std::optional<output::MqttCounters> mqtt;  // when output.mqtt.url is set
+    std::optional<output::HttpCounters> http;  // when output.http.listen is set
 };
 
 std::string daemon_status_line(const StatusInputs& inputs);

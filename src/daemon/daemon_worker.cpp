@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 
+#include "daemon_live.h"
 #include "daemon_sinks.h"
 #include "daemon_state.h"
 #include "daemon_status.h"
@@ -48,13 +49,15 @@ public:
           tracker_(geometry_, effective_params(s.config, geometry_)),
           status_period_(status_period_of(s.config.output)),
           next_status_(Steady::now() + status_period_),
-          source_(s.options.replay_path.empty() ? "live" : "replay") {
+          source_(s.options.replay_path.empty() ? "live" : "replay"),
+          live_(s.http.get()) {
         try {
             sinks_.configure(s.config.output, s.version_now(), geometry_.prod_sn);
         } catch (const std::exception& e) {
             spdlog::error("output: {}", e.what());  // start() checked these; keep running without
         }
         zones_.configure(s.config, Steady::now());
+        live_.status(daemon_status_line(status_inputs(Steady::now())), scene());
     }
 
     void run() {
@@ -183,6 +186,7 @@ private:
         follow_geometry(item.generation);
         if (!tracker_.fits(item.scan)) return;
         feed_imu();
+        tracker_.set_labels(live_.wants_labels());
         const TrackedScan t = tracker_.track(
             item.scan,
             [&](double) {
@@ -193,6 +197,8 @@ private:
         if (s_.tcp) s_.tcp->publish(t.line);
         sinks_.frame(t.result, t.line, t.stamp.time_ns, t.stamp.latency_ms);
         for (const auto& line : zones_.take_events()) emit(line);
+        live_.frame(t.result, tracker_.points(), t.processing_s, t.stamp.latency_ms,
+                    t.stamp.time_ns, scene());
         ++s_.frames_processed;
         pipeline_ms_.add(t.processing_s * 1e3);
         latency_.add(ms_between(item.complete, Steady::now()));
@@ -315,13 +321,16 @@ private:
             st.clients_dropped_lines = s_.tcp->counters().dropped_lines;
         }
         st.mqtt = sinks_.mqtt_counters();
+        if (s_.http) st.http = s_.http->counters();
         return st;
     }
 
     void send_status(Steady::time_point now) {
         next_status_ = now + status_period_;
         const StatusInputs st = status_inputs(now);
-        emit(daemon_status_line(st));
+        const std::string line = daemon_status_line(st);
+        emit(line);
+        live_.status(line, scene());
         notify_status("frames " + std::to_string(st.frames_processed) + ", tracks " +
                       std::to_string(st.tracks) + ", clients " + std::to_string(st.clients) +
                       ", pipeline median " + std::to_string(st.pipeline_ms_median).substr(0, 5) +
@@ -344,6 +353,8 @@ private:
         s_.stop_cv.notify_all();
     }
 
+    LiveScene scene() const { return {geometry_, tilt_, s_.config.site, zones_}; }
+
     State& s_;
     uint64_t generation_ = 0;
     ouster::SensorInfo geometry_;
@@ -362,6 +373,7 @@ private:
     bool last_background_ = false;
     bool no_data_reported_ = false;
     const std::string source_;
+    LiveView live_;
 };
 
 void Daemon::State::post_error(const std::string& message) {

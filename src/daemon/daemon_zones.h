@@ -34,6 +34,8 @@ public:
     std::string tick(Clock::time_point now, uint64_t host_time_ns);
     // At stop: the part of the interval up to now into the history, then the totals saved.
     void finish(uint64_t host_time_ns);
+    const zones::ZoneSet& zone_set() const { return zones_; }
+    const zones::ZoneState& zone_state() const { return state_; }
 
 private:
     void write_interval(uint64_t host_time_ns, double interval_s);

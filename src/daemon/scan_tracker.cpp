@@ -16,7 +16,7 @@ perception::PipelineParams params_for_sensor(perception::PipelineParams params,
 }
 
 ScanTracker::ScanTracker(const ouster::SensorInfo& info, const perception::PipelineParams& params)
-    : pipeline_(params), lut_(perception::make_point_lut(info)) {}
+    : params_(params), pipeline_(params), lut_(perception::make_point_lut(info)) {}
 
 TrackedScan ScanTracker::track(const ouster::LidarScan& scan, const StampFn& stamp,
                                const PrepareFn& prepare) {
@@ -36,7 +36,20 @@ void ScanTracker::set_geometry(const ouster::SensorInfo& info,
                                const perception::PipelineParams& params) {
     lut_ = perception::make_point_lut(info);
     pipeline_.reset();
-    pipeline_.set_params(params);
+    set_params(params);
+}
+
+void ScanTracker::set_params(const perception::PipelineParams& params) {
+    params_ = params;
+    perception::PipelineParams p = params;
+    p.debug = params.debug || labels_;
+    pipeline_.set_params(p);
+}
+
+void ScanTracker::set_labels(bool on) {
+    if (on == labels_) return;
+    labels_ = on;
+    set_params(params_);
 }
 
 }  // namespace persontrack::daemon

@@ -53,12 +53,17 @@ public:
 
     // New sensor geometry (metadata after a restart): forgets background and tracks.
     void set_geometry(const ouster::SensorInfo& info, const perception::PipelineParams& params);
-    void set_params(const perception::PipelineParams& params) { pipeline_.set_params(params); }
+    void set_params(const perception::PipelineParams& params);
+    // Per-point labels (the pipeline's debug detail) for the live view, only while one looks.
+    void set_labels(bool on);
+    const perception::ScanPoints& points() const { return points_; }  // the last scan's
     void reset() { pipeline_.reset(); }
     // IMU samples between scans tell the pipeline that the sensor itself moves.
     void add_imu(const ouster::ImuSample& s) { pipeline_.add_imu(perception::imu_reading(s)); }
 
 private:
+    perception::PipelineParams params_;
+    bool labels_ = false;
     perception::Pipeline pipeline_;
     perception::PointLut lut_;
     perception::ScanPoints points_;
