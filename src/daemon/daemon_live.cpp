@@ -13,31 +13,52 @@ namespace {
 using Json = nlohmann::json;
 using perception::PointLabel;
 
-constexpr size_t kTrailLength = 40;      // positions a track's trail keeps (4 s at 10 Hz)
-constexpr size_t kStaticPoints = 6000;   // background and ground points a frame carries, about
-constexpr size_t kMovingPoints = 6000;   // moving and person points, at most
+constexpr size_t kTrailLength = 40;     // positions a track's trail keeps (4 s at 10 Hz)
+constexpr size_t kStaticPoints = 4000;  // background and ground points a frame carries, at most
+constexpr size_t kMovingPoints = 6000;  // moving and person points, at most
+constexpr float kCellM = 0.1f;          // one static point per 10 cm cell from above
 
 double mm(double v) { return std::round(v * 1000) / 1000; }
 
-// Every moving and person point, every k-th background and ground point: a frame of a 128x2048
-// sensor stays near kStaticPoints points. Flat [x_cm, y_cm, label, ...] in the tracks' frame.
+// Static cells already sent this frame: a hashed bitmap (a collision only drops a point).
+class CellSet {
+public:
+    bool insert(float x, float y) {
+        const auto cx = static_cast<int64_t>(std::floor(x / kCellM));
+        const auto cy = static_cast<int64_t>(std::floor(y / kCellM));
+        const uint64_t h = (static_cast<uint64_t>(cx) * 73856093u) ^
+                           (static_cast<uint64_t>(cy) * 19349663u);
+        const size_t bit = h % bits_.size();
+        if (bits_[bit]) return false;
+        bits_[bit] = true;
+        return true;
+    }
+
+private:
+    std::vector<bool> bits_ = std::vector<bool>(1 << 18);
+};
+
+// Every moving and person point; background and ground one per 10 cm cell seen from above (a
+// wall's column of returns is one point), at most kStaticPoints. Flat [x_cm, y_cm, label, ...]
+// in the tracks' frame.
 Json points_json(const perception::FrameResult& r, const perception::ScanPoints& p,
                  const LiveScene& scene) {
     const auto& labels = r.debug.point_labels;
     const size_t n = std::min(labels.size(), p.x.size());
-    size_t valid = 0;
-    for (size_t i = 0; i < n; ++i) valid += labels[i] != PointLabel::None;
-    const size_t stride = std::max<size_t>(1, valid / kStaticPoints);
     std::vector<int> flat;
-    flat.reserve(3 * (valid / stride + 256));
-    size_t moving = 0, seen_static = 0;
+    flat.reserve(3 * (kStaticPoints + 512));
+    size_t moving = 0, still = 0;
+    CellSet cells;
     for (size_t i = 0; i < n; ++i) {
         const PointLabel l = labels[i];
         if (l == PointLabel::None) continue;
         const bool dynamic = l == PointLabel::Moving || l == PointLabel::Person;
-        if (dynamic ? moving++ >= kMovingPoints : seen_static++ % stride != 0) continue;
+        if (dynamic ? moving >= kMovingPoints : still >= kStaticPoints) continue;
         zones::Vec3 v{p.x[i], p.y[i], p.z[i]};
         if (scene.site.set) v = zones::to_site(scene.site.pose, v);
+        if (!dynamic && !cells.insert(static_cast<float>(v.x), static_cast<float>(v.y)))
+            continue;
+        ++(dynamic ? moving : still);
         flat.push_back(static_cast<int>(std::lround(v.x * 100)));
         flat.push_back(static_cast<int>(std::lround(v.y * 100)));
         flat.push_back(static_cast<int>(l));
@@ -45,16 +66,23 @@ Json points_json(const perception::FrameResult& r, const perception::ScanPoints&
     return flat;
 }
 
-Json track_json(const perception::TrackOutput& t, const std::deque<std::pair<float, float>>* trail) {
+Json track_json(const perception::TrackOutput& t,
+                const std::deque<std::pair<float, float>>* trail) {
     Json trail_json = Json::array();
     if (trail)
         for (const auto& [x, y] : *trail) trail_json.push_back({mm(x), mm(y)});
-    return {{"id", t.id},          {"state", perception::to_string(t.state)},
-            {"x", mm(t.x)},        {"y", mm(t.y)},
-            {"z", mm(t.z)},        {"vx", mm(t.vx)},
-            {"vy", mm(t.vy)},      {"width", mm(t.width)},
-            {"length", mm(t.length)}, {"height", mm(t.height)},
-            {"points", t.points},  {"age", t.age},
+    return {{"id", t.id},
+            {"state", perception::to_string(t.state)},
+            {"x", mm(t.x)},
+            {"y", mm(t.y)},
+            {"z", mm(t.z)},
+            {"vx", mm(t.vx)},
+            {"vy", mm(t.vy)},
+            {"width", mm(t.width)},
+            {"length", mm(t.length)},
+            {"height", mm(t.height)},
+            {"points", t.points},
+            {"age", t.age},
             {"trail", trail_json}};
 }
 
@@ -113,8 +141,7 @@ std::string live_frame_json(const perception::FrameResult& r, const perception::
     return j.dump();
 }
 
-LiveView::LiveView(output::HttpServer* server)
-    : server_(server), timings_(make_live_timings()) {}
+LiveView::LiveView(output::HttpServer* server) : server_(server), timings_(make_live_timings()) {}
 
 void LiveView::update_trails(const perception::FrameResult& r) {
     std::map<uint32_t, std::deque<std::pair<float, float>>> kept;

@@ -27,7 +27,8 @@ constexpr StatusMetric kStatusMetrics[] = {
     {"packets", "persontrack_lidar_packets_total", "counter", 1, "Lidar packets received"},
     {"packets_dropped", "persontrack_packets_dropped_total", "counter", 1,
      "Lidar packets not used (bad or late)"},
-    {"packets_lost", "persontrack_packets_lost_total", "counter", 1, "Lidar packets never received"},
+    {"packets_lost", "persontrack_packets_lost_total", "counter", 1,
+     "Lidar packets never received"},
     {"packets_late", "persontrack_packets_late_total", "counter", 1, "Lidar packets too late"},
     {"packets_bad", "persontrack_packets_bad_total", "counter", 1, "Lidar packets malformed"},
     {"packets_filtered", "persontrack_packets_filtered_total", "counter", 1,
@@ -142,9 +143,11 @@ std::string daemon_metrics_text(const std::string& status_json, const LiveTiming
                                 const LiveScene& scene) {
     std::string out;
     family(out, "persontrack_info", "gauge", "The sensor the daemon reads (always 1)");
-    sample(out, "persontrack_info", label_pair("model", scene.sensor.prod_line) + "," +
-           label_pair("mode", scene.sensor.lidar_mode) + "," +
-           label_pair("version", PERSONTRACK_VERSION_STRING), 1);
+    sample(out, "persontrack_info",
+           label_pair("model", scene.sensor.prod_line) + "," +
+               label_pair("mode", scene.sensor.lidar_mode) + "," +
+               label_pair("version", PERSONTRACK_VERSION_STRING),
+           1);
     status_metrics(out, Json::parse(status_json, nullptr, false));
     zone_metrics(out, scene.zones);
     timing_metrics(out, timings);

@@ -121,7 +121,7 @@ struct Daemon::State {
           options(std::move(o)),
           queue(static_cast<size_t>(config.sensor.scan_queue)) {}
 
-    void teardown();  // daemon.cpp: stop the threads in order, close clients
+    void teardown();    // daemon.cpp: stop the threads in order, close clients
     void start_http();  // daemon.cpp: output.http's server, when set
     // daemon_input.cpp
     void start_input();

@@ -47,10 +47,9 @@ struct HttpServer::Impl {
     int connections = 0;                         // plain HTTP connections open (server thread)
     std::atomic<int> viewer_count{0};            // upgrades accepted and not yet closed
 
-    std::atomic<uint64_t> requests{0}, pages{0}, metrics_served{0}, not_found{0},
-        bad_requests{0}, refused{0}, viewers_accepted{0}, viewers_dropped_slow{0},
-        messages_ignored{0}, frames_sent{0}, frames_skipped{0}, bytes_sent{0}, queued_bytes{0},
-        queued_bytes_max{0};
+    std::atomic<uint64_t> requests{0}, pages{0}, metrics_served{0}, not_found{0}, bad_requests{0},
+        refused{0}, viewers_accepted{0}, viewers_dropped_slow{0}, messages_ignored{0},
+        frames_sent{0}, frames_skipped{0}, bytes_sent{0}, queued_bytes{0}, queued_bytes_max{0};
 
     void hold_bytes(size_t n);
     void release_bytes(size_t n) { queued_bytes -= n; }

@@ -189,9 +189,8 @@ void HttpServer::Impl::accept_next() {
                 socket.close(ignored);
             } else {
                 beast::error_code ignored;
-                socket.set_option(boost::asio::socket_base::send_buffer_size(
-                                      options.send_buffer_bytes),
-                                  ignored);
+                socket.set_option(
+                    boost::asio::socket_base::send_buffer_size(options.send_buffer_bytes), ignored);
                 socket.set_option(tcp::no_delay(true), ignored);
                 ++connections;
                 std::make_shared<HttpSession>(*this, std::move(socket))->read_next();
@@ -204,8 +203,8 @@ void HttpServer::Impl::accept_next() {
 void HttpServer::Impl::start_viewer(tcp::socket socket, Request req) {
     if (viewer_count >= options.max_clients) {
         ++refused;
-        auto res = std::make_shared<Response>(respond(
-            req, http::status::service_unavailable, "too many viewers\n", "text/plain"));
+        auto res = std::make_shared<Response>(
+            respond(req, http::status::service_unavailable, "too many viewers\n", "text/plain"));
         res->keep_alive(false);
         auto stream = std::make_shared<beast::tcp_stream>(std::move(socket));
         stream->expires_after(kIdle);

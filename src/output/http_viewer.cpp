@@ -10,9 +10,8 @@ Viewer::Viewer(HttpServer::Impl& server, tcp::socket socket)
 
 void Viewer::start(Request req) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
-    ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
-        res.set(http::field::server, "persontrack");
-    }));
+    ws_.set_option(websocket::stream_base::decorator(
+        [](websocket::response_type& res) { res.set(http::field::server, "persontrack"); }));
     ws_.read_message_max(4096);  // the page sends nothing; anything else is small or refused
     auto self = shared_from_this();
     auto held = std::make_shared<Request>(std::move(req));
@@ -59,8 +58,8 @@ void Viewer::hold(Frame& slot, const Frame& f) {
 void Viewer::offer(const Frame& f) {
     if (!open_ || closed_ || !f) return;
     const auto now = Clock::now();
-    if (sending_ && now - send_started_ > std::chrono::duration<double>(
-                                              server_.options.stall_timeout_s)) {
+    if (sending_ &&
+        now - send_started_ > std::chrono::duration<double>(server_.options.stall_timeout_s)) {
         ++server_.viewers_dropped_slow;  // its socket has not drained for stall_timeout_s
         close();
         return;

@@ -72,12 +72,13 @@ async function startDaemon(httpPort, name) {
 
 // The page's tracks against the TRACKS line of the scan it shows.
 async function compareTracks(page, daemon, samples) {
-  let compared = 0;
+  let compared = 0, last = null;
   for (let i = 0; i < 200 && compared < samples; i++) {
     await sleep(150);
     const s = await page.evaluate(() => ({frame_id: ptState.frame_id, tracks: ptState.tracks}));
     const line = daemon.tracks.get(s.frame_id);
-    if (!line || s.tracks.length === 0) continue;
+    if (!line || s.tracks.length === 0 || s.frame_id === last) continue;
+    last = s.frame_id;
     compared++;
     const ids = s.tracks.map(t => t.id).join(",");
     check(s.tracks.length === line.length && ids === line.map(t => t.id).join(","),

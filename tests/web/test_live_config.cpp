@@ -36,10 +36,11 @@ TEST_CASE("output.http: defaults, the shipped file, ranges and errors", "[web][c
         }
         return std::string("no error");
     };
-    CHECK(error("output:\n  http:\n    listen: nohost\n").rfind("f.yaml:3:13: output.http.listen:",
-                                                              0) == 0);
-    CHECK(error("output:\n  http:\n    max_fps: 0\n").rfind("f.yaml:3:14: output.http.max_fps:",
-                                                            0) == 0);
+    CHECK(error("output:\n  http:\n    listen: nohost\n")
+              .rfind("f.yaml:3:13: output.http.listen:", 0) == 0);
+    CHECK(
+        error("output:\n  http:\n    max_fps: 0\n").rfind("f.yaml:3:14: output.http.max_fps:", 0) ==
+        0);
     CHECK(error("output:\n  http:\n    max_clients: 100000\n").find("output.http.max_clients") !=
           std::string::npos);
 
@@ -54,12 +55,11 @@ TEST_CASE("Prometheus histograms are cumulative with +Inf equal to the count", "
     for (double v : {0.0005, 0.002, 0.002, 5.0}) persontrack::output::add(h, v);
     std::string out;
     persontrack::output::histogram_samples(out, "x_seconds", "", h);
-    CHECK(out.rfind(
-              "x_seconds_bucket{le=\"0.001\"} 1\n"
-              "x_seconds_bucket{le=\"0.01\"} 3\n"
-              "x_seconds_bucket{le=\"+Inf\"} 4\n"
-              "x_seconds_sum 5.004",
-              0) == 0);
+    CHECK(out.rfind("x_seconds_bucket{le=\"0.001\"} 1\n"
+                    "x_seconds_bucket{le=\"0.01\"} 3\n"
+                    "x_seconds_bucket{le=\"+Inf\"} 4\n"
+                    "x_seconds_sum 5.004",
+                    0) == 0);
     CHECK(out.find("\nx_seconds_count 4\n") != std::string::npos);
     CHECK(persontrack::output::label_pair("zone", "a\"b\\c\nd") == "zone=\"a\\\"b\\\\c\\nd\"");
 }

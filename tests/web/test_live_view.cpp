@@ -48,17 +48,30 @@ struct Daemon {
     pt_test::Child child;
     int tcp = -1, http = -1;
     Daemon(const std::string& name, std::vector<std::string> extra)
-        : child(args(std::move(extra)), (pt_test::scratch_dir("live-view") / (name + ".log")).string()) {
+        : child(args(std::move(extra)),
+                (pt_test::scratch_dir("live-view") / (name + ".log")).string()) {
         tcp = child.wait_log_int(R"(track stream on tcp \S+ \(port (\d+)\))", 30);
         http = child.wait_log_int(R"(live view on http://\S+ \(port (\d+)\))", 30);
     }
     static std::vector<std::string> args(std::vector<std::string> extra) {
         const Scene& s = scene();
-        std::vector<std::string> a = {"--replay", s.pcap, "--loop", "--set",
-                                      "output.http.listen=127.0.0.1:0", "--set",
-                                      "zones.file=" + s.zones, "--set", "zones.state_file=",
-                                      "--set", "zones.history_db=", "--set", "site.x=0.6",
-                                      "--set", "site.y=3.5", "--set", "site.z=1.3"};
+        std::vector<std::string> a = {"--replay",
+                                      s.pcap,
+                                      "--loop",
+                                      "--set",
+                                      "output.http.listen=127.0.0.1:0",
+                                      "--set",
+                                      "zones.file=" + s.zones,
+                                      "--set",
+                                      "zones.state_file=",
+                                      "--set",
+                                      "zones.history_db=",
+                                      "--set",
+                                      "site.x=0.6",
+                                      "--set",
+                                      "site.y=3.5",
+                                      "--set",
+                                      "site.z=1.3"};
         a.insert(a.end(), extra.begin(), extra.end());
         return pt_test::loopback_daemon_args(s.meta, a);
     }
@@ -190,10 +203,11 @@ TEST_CASE("live view: each WebSocket frame holds the TRACKS of its scan, at most
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     CHECK(with_tracks == 8);
-    // Labelled points: background, moving or person (the walker), ground.
+    // Labelled points: the static scene, and moving or person points (the walker). (Ground is
+    // labelled only where the pipeline voxelized: the first scan, moving points near the floor.)
     CHECK(labels_seen[1]);
     CHECK((labels_seen[2] || labels_seen[3]));
-    CHECK(labels_seen[4]);
+    CHECK_FALSE(labels_seen[0]);  // no unlabelled point is sent
     // max_fps 4: never more than 4 frames a second reach one viewer (+1 for the first at once).
     CHECK(frames <= 4 * seconds + 2);
 
@@ -203,8 +217,8 @@ TEST_CASE("live view: each WebSocket frame holds the TRACKS of its scan, at most
 
 TEST_CASE("live view: over output.http.max_clients a viewer gets 503, counted in STATUS",
           "[web][daemon]") {
-    Daemon d("max-clients", {"--set", "output.http.max_clients=2", "--set",
-                             "output.status_interval_s=0.2"});
+    Daemon d("max-clients",
+             {"--set", "output.http.max_clients=2", "--set", "output.status_interval_s=0.2"});
     REQUIRE(d.http > 0);
     const auto port = static_cast<uint16_t>(d.http);
     pt_test::Viewer a(port), b(port);
@@ -253,8 +267,7 @@ TEST_CASE("live view: a viewer that never reads slows neither the daemon nor oth
         largest = std::max(largest, f->size());
         if (++good_frames % 10 != 0) continue;
         text = pt_test::http_get(port, "/metrics").body;
-        if (metric(text, "persontrack_http_frames_skipped_total") > 20 && good_frames >= 100)
-            break;
+        if (metric(text, "persontrack_http_frames_skipped_total") > 20 && good_frames >= 100) break;
     }
     INFO(text);
     CHECK(metric(text, "persontrack_http_frames_skipped_total") > 20);

@@ -40,19 +40,18 @@ inline HttpReply http_get(uint16_t port, const std::string& target,
     req.keep_alive(false);
     beast::flat_buffer buffer;
     http::response<http::string_body> res;
-    stream.async_connect(tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), port),
-                         [&](const beast::error_code& ec) {
-                             if (ec) return;
-                             http::async_write(stream, req, [&](const beast::error_code& e,
-                                                                size_t) {
-                                 if (e) return;
-                                 http::async_read(stream, buffer, res,
-                                                  [&](const beast::error_code& r, size_t) {
-                                                      if (!r) reply.status = res.result_int();
-                                                  });
-                             });
-                         });
-    io.run_for(std::chrono::duration<double>(timeout_s));
+    stream.async_connect(
+        tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), port),
+        [&](const beast::error_code& ec) {
+            if (ec) return;
+            http::async_write(stream, req, [&](const beast::error_code& e, size_t) {
+                if (e) return;
+                http::async_read(stream, buffer, res, [&](const beast::error_code& r, size_t) {
+                    if (!r) reply.status = res.result_int();
+                });
+            });
+        });
+    io.run_for(std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000)));
     if (reply.status) {
         reply.body = res.body();
         reply.content_type = std::string(res[http::field::content_type]);
@@ -147,7 +146,8 @@ public:
 
 private:
     void run(bool& done, double timeout_s, bool* failed = nullptr) {
-        const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+        const auto end =
+            std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
         io_.restart();
         while (!done && !(failed && *failed) && std::chrono::steady_clock::now() < end)
             io_.run_for(std::chrono::milliseconds(20));

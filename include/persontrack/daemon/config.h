@@ -91,9 +91,9 @@ struct MqttConfig {
 
 // output.http (docs/live-view.md): the live view's page, /metrics and WebSocket.
 struct HttpConfig {
-    std::string listen;    // "" disables; "127.0.0.1:7680" (loopback: see docs/live-view.md)
-    int max_fps = 10;      // frames a second per viewer, at most
-    int max_clients = 8;   // WebSocket viewers; more are refused (503)
+    std::string listen;   // "" disables; "127.0.0.1:7680" (loopback: see docs/live-view.md)
+    int max_fps = 10;     // frames a second per viewer, at most
+    int max_clients = 8;  // WebSocket viewers; more are refused (503)
 };
 
 struct OutputConfig {

@@ -60,7 +60,7 @@ public:
     void reload();  // thread-safe: re-read the config, apply pipeline/output settings
     bool wait_stopped(double timeout_s);  // true once stop has completed
 
-    uint16_t tcp_port() const;  // bound ports (config port 0 picks free ones)
+    uint16_t tcp_port() const;   // bound ports (config port 0 picks free ones)
     uint16_t http_port() const;  // output.http.listen's bound port, 0 when off
     uint16_t lidar_port() const;
     uint16_t imu_port() const;
