@@ -105,6 +105,25 @@ async function checkHover(page) {
         `hover over a track shows its details: ${JSON.stringify(tip.text.split("\n")[0])}`);
 }
 
+// The wheel zooms about the pointer, a drag pans.
+async function checkPanZoom(page) {
+  const before = await page.evaluate(() => ({...view}));
+  await page.mouse.move(450, 320);
+  await page.mouse.wheel({deltaY: -400});
+  await sleep(50);
+  const zoomed = await page.evaluate(() => ({...view}));
+  check(zoomed.scale > before.scale * 1.5, `wheel zooms in: ${before.scale.toFixed(1)} -> ` +
+        `${zoomed.scale.toFixed(1)} px/m`);
+  await page.mouse.down();
+  await page.mouse.move(550, 380, {steps: 5});
+  await page.mouse.up();
+  const panned = await page.evaluate(() => ({...view}));
+  check(Math.hypot(panned.cx - zoomed.cx, panned.cy - zoomed.cy) > 0.1, "a drag pans the view");
+  await page.click("#fit");
+  const fitted = await page.evaluate(() => view.scale);
+  check(Math.abs(fitted - before.scale) < 0.05 * before.scale, "fit returns to the room");
+}
+
 // Draws a triangle, takes the YAML and has persontrackd --check-config load it as a zones file.
 async function checkDrawZone(page) {
   await page.click("#draw-count");
@@ -155,6 +174,7 @@ async function main() {
     await page.screenshot({path: shot});
     if (process.env.PT_UPDATE_SCREENSHOT === "1")
       fs.copyFileSync(shot, path.join(source, "docs", "live-view.png"));
+    await checkPanZoom(page);
     await checkDrawZone(page);
 
     // The daemon restarts on the same port: the page notices, then reconnects by itself.
