@@ -16,11 +16,31 @@ namespace {
 constexpr int kMinCornerVoxels = 8;
 }  // namespace
 
-float GroundContext::lowest_elevation_at(float azimuth) const {
-    if (lowest_elevation_by_az.empty()) return lowest_elevation;
-    const int n = int(lowest_elevation_by_az.size());
+namespace {
+float at_azimuth(const std::vector<float>& by_az, float fallback, float azimuth) {
+    if (by_az.empty()) return fallback;
+    const int n = int(by_az.size());
     const int bin = int(std::floor((azimuth + kPi<float>) / (2 * kPi<float>)*n));
-    return lowest_elevation_by_az[size_t(std::clamp(bin, 0, n - 1))];
+    return by_az[size_t(std::clamp(bin, 0, n - 1))];
+}
+}  // namespace
+
+float GroundContext::lowest_elevation_at(float azimuth) const {
+    return at_azimuth(lowest_elevation_by_az, lowest_elevation, azimuth);
+}
+
+float GroundContext::highest_elevation_at(float azimuth) const {
+    return at_azimuth(highest_elevation_by_az, highest_elevation, azimuth);
+}
+
+float clipped_min_height(const Object& o, const ClassifierParams& p, const GroundContext& g) {
+    const float fixed = std::min(p.min_height, p.min_height_clipped);
+    if (std::isnan(g.floor_z)) return fixed;
+    const float d = o.centroid.head<2>().norm();
+    const float az = std::atan2(o.centroid.y(), o.centroid.x());
+    const float lo = std::max(g.floor_z, d * std::tan(g.lowest_elevation_at(az)));
+    const float hi = std::min(g.floor_z + p.min_height, d * std::tan(g.highest_elevation_at(az)));
+    return std::clamp(hi - lo, std::min(p.min_height_visible, fixed), fixed);
 }
 
 int shape_vote(const Object& o, const ClassifierParams& p, const GroundContext& g) {
@@ -29,7 +49,10 @@ int shape_vote(const Object& o, const ClassifierParams& p, const GroundContext& 
     const bool clipped = g.rows > 0 ? (o.row_min <= 0 || o.row_max >= g.rows - 1)
                                     : (o.el_min <= g.lowest_elevation + g.beam_step * 0.5f ||
                                        o.el_max >= g.highest_elevation - g.beam_step * 0.5f);
-    const float min_h = clipped ? std::min(p.min_height, p.min_height_clipped) : p.min_height;
+    const float gap = p.height_slack_beams * g.beam_step * o.centroid.head<2>().norm();
+    const float min_h =
+        clipped ? clipped_min_height(o, p, g)
+                : std::max(p.min_height - gap, std::min(p.min_height, p.min_height_clipped));
     bool fits = o.points >= p.min_points && o.height >= min_h && o.height <= p.max_height &&
                 o.width <= p.max_width && o.length <= p.max_length &&
                 o.width <= p.max_aspect * o.height;

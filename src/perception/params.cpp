@@ -30,6 +30,7 @@ PipelineParams preset_params(const std::string& name) {
     p.background.retire_see_through = false;
     p.background.absorb_static_scans = 0;
     p.background.absorb_unmoved_track_s = 0;
+    p.background.absorb_startup_unmoved_s = 0;
     p.background.hold_unmoved_new_tracks = false;
     p.classifier.normals_rotation_invariant = false;
     p.classifier.min_height = 0.5f;

@@ -69,6 +69,7 @@ struct Scene {
     Tilt tilt;
     Eigen::Matrix3f to_level = Eigen::Matrix3f::Identity();  // sensor -> perception frame
     std::vector<float> lowest_elevation_by_az;  // level frame, when tilted (GroundContext)
+    std::vector<float> highest_elevation_by_az;
 };
 
 // Bins of the lowest-beam table of a tilted sensor (5 degrees each).
@@ -130,7 +131,10 @@ struct Pipeline::Impl {
         if (!raw_voxelized || scene.tilt.applied)
             voxelize(scan, scene.geom, params.voxel, nullptr, scratch, voxels);
         raw_voxelized = false;
-        if (scene.tilt.applied) scene.lowest_elevation_by_az = lowest_elevations(scan);
+        if (scene.tilt.applied) {
+            scene.lowest_elevation_by_az = beam_elevations(scan, /*highest=*/false);
+            scene.highest_elevation_by_az = beam_elevations(scan, /*highest=*/true);
+        }
         scene.floor_z = estimate_floor_z(voxels, params.voxel);
         mark_ground(voxels, scene.floor_z, params.voxel);
         out.timings.voxelize = stage.lap();
@@ -176,8 +180,21 @@ struct Pipeline::Impl {
     const VoxelSet& voxelize_moving(const ScanPoints& scan, const std::vector<int>& pixels) {
         voxelize(scan, scene.geom, params.voxel, &pixels, scratch, voxels);
         mark_ground(voxels, scene.floor_z, params.voxel);
-        for (auto& v : voxels.voxels) v.sparse = v.count < params.voxel.min_points;
+        for (auto& v : voxels.voxels) v.sparse = v.count < min_points_at(v.range);
         return voxels;
+    }
+
+    // Issue 14: a far person's voxels hold as many points as the beams put in 2r x 2r there.
+    int min_points_at(float range) const {
+        const VoxelParams& vp = params.voxel;
+        const auto& alt = scene.geom.altitude;
+        if (vp.min_points_pixel_share <= 0 || alt.size() < 2 || range <= 0) return vp.min_points;
+        const float row_step = (*std::max_element(alt.begin(), alt.end()) -
+                                *std::min_element(alt.begin(), alt.end())) /
+                               float(alt.size() - 1);
+        const float side = 2 * vp.radius / range;  // rad
+        const float pixels = side * side / (std::max(row_step, 1e-4f) * scene.geom.col_step);
+        return std::clamp(int(vp.min_points_pixel_share * pixels), 1, vp.min_points);
     }
 
     // 4.3, then the splits: persons side by side or crossing, a person against furniture.
@@ -201,8 +218,13 @@ struct Pipeline::Impl {
         g.floor_z = scene.floor_z;
         g.rows = scene.geom.h;
         const auto& alt = scene.geom.altitude;
-        if (!alt.empty()) g.lowest_elevation = *std::min_element(alt.begin(), alt.end());
+        if (alt.size() >= 2) {
+            g.lowest_elevation = *std::min_element(alt.begin(), alt.end());
+            g.highest_elevation = *std::max_element(alt.begin(), alt.end());
+            g.beam_step = (g.highest_elevation - g.lowest_elevation) / float(alt.size() - 1);
+        }
         g.lowest_elevation_by_az = scene.lowest_elevation_by_az;
+        g.highest_elevation_by_az = scene.highest_elevation_by_az;
         return g;
     }
 
@@ -238,17 +260,18 @@ struct Pipeline::Impl {
         return levelled;
     }
 
-    // Per azimuth bin the lowest elevation a beam reaches in the level frame.
-    static std::vector<float> lowest_elevations(const ScanPoints& scan) {
+    // Per azimuth bin the lowest (or highest) elevation a beam reaches in the level frame.
+    static std::vector<float> beam_elevations(const ScanPoints& scan, bool highest) {
+        const float sign = highest ? -1.f : 1.f;      // the highest is the lowest of -dir_z
         std::vector<float> low(kElevationBins, 1.f);  // sin(elevation), then the angle
         for (size_t i = 0; i < scan.dir_z.size(); ++i) {
             const float az = std::atan2(scan.dir_y[i], scan.dir_x[i]);
             const int b =
                 std::clamp(int(std::floor((az + kPi<float>) / (2 * kPi<float>)*kElevationBins)), 0,
                            kElevationBins - 1);
-            low[size_t(b)] = std::min(low[size_t(b)], scan.dir_z[i]);
+            low[size_t(b)] = std::min(low[size_t(b)], sign * scan.dir_z[i]);
         }
-        for (float& v : low) v = std::asin(std::clamp(v, -1.f, 1.f));
+        for (float& v : low) v = sign * std::asin(std::clamp(v, -1.f, 1.f));
         return low;
     }
 

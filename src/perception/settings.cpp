@@ -28,6 +28,9 @@ const std::vector<Setting> kSettings = {
     PT_ROW(voxel.radius, 0, 5, kOpen, "m",
            "r: a voxel holds the points within r of its search point (so it spans at most 2r)"),
     PT_NUMBER(voxel.min_points, 0, kLong, "points", "Minimum density of a moving voxel (Alg. 2)"),
+    PT_NUMBER(voxel.min_points_pixel_share, 0, kMax, "",
+              "Far away, where a voxel's 2r x 2r square holds fewer pixels than min_points, the "
+              "minimum is that many pixels (at least 1) times this share; 0 = min_points always"),
     PT_NUMBER(voxel.min_range, 0, kMax, "m",
               "Returns closer than this (sensor mount, dust) are ignored"),
     PT_NUMBER(voxel.ground_normal_z, 0, 1, "",
@@ -59,6 +62,11 @@ const std::vector<Setting> kSettings = {
               "birthplace this long is a revealed surface, not a person: its object joins the "
               "model. 0 = never"),
     PT_NUMBER(background.unmoved_radius, 0, kMax, "m", "The radius of absorb_unmoved_track_s"),
+    PT_NUMBER(background.absorb_startup_unmoved_s, 0, kLong, "s",
+              "A track seen since start-up that stays within unmoved_radius this long is a "
+              "person-sized thing (coat stand, plant, a pillar cut by the view), not a person: "
+              "its object joins the model; a person standing from start-up is tracked again once "
+              "it walks. 0 = never"),
     PT_OPTION(background.hold_unmoved_new_tracks,
               "Persons walk into view: a track born after start-up is not reported before it has "
               "moved hold_unmoved_radius from where it appeared (a revealed corner's centroid "
@@ -107,6 +115,13 @@ const std::vector<Setting> kSettings = {
     PT_NUMBER(classifier.min_height, 0, kMax, "m", "Shortest upright person"),
     PT_NUMBER(classifier.min_height_clipped, 0, kMax, "m",
               "The same for a person cut off by the field of view"),
+    PT_NUMBER(classifier.min_height_visible, 0, kMax, "m",
+              "Least height of a person cut off by the field of view where the beams at its "
+              "range show less of a person standing on the floor than min_height_clipped (a head "
+              "under a narrow view)"),
+    PT_NUMBER(classifier.height_slack_beams, 0, kMax, "beam gaps",
+              "Beam gaps at the object's range taken off min_height (never below "
+              "min_height_clipped): a far or short person's top and feet fall between beams"),
     PT_NUMBER(classifier.max_width, 0, kMax, "m", "Widest person (arms fully extended)"),
     PT_NUMBER(classifier.max_length, 0, kMax, "m", "The short horizontal side of a person"),
     PT_NUMBER(classifier.max_aspect, 0, kMax, "", "Width may exceed height at most by this factor"),

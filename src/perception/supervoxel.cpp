@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 namespace persontrack::perception {
 
@@ -154,8 +155,21 @@ float estimate_floor_z(const VoxelSet& set, const VoxelParams& params) {
     }
     const int peak = *std::max_element(hist.begin(), hist.end());
     if (peak < 30) return std::numeric_limits<float>::quiet_NaN();
+    const int need = std::max(30, peak / 5);
     size_t bin = 0;
-    while (bin < hist.size() && hist[bin] < std::max(30, peak / 5)) ++bin;
+    while (bin < hist.size() && hist[bin] < need) ++bin;
+    // Nothing is below the floor: when as many points lie spread more than 0.2 m under that bin
+    // (a narrow view sees the floor only far away, as grazing lines over several bins, while the
+    // lowest beam's strips on near walls make the peak), the floor is the lowest 0.25 m window
+    // holding them.
+    if (std::accumulate(hist.begin(), hist.begin() + long(bin > 4 ? bin - 4 : 0), 0) >= need) {
+        for (size_t b = 0; b + 5 <= bin; ++b)
+            if (std::accumulate(hist.begin() + long(b), hist.begin() + long(b + 5), 0) >= need) {
+                bin = size_t(std::max_element(hist.begin() + long(b), hist.begin() + long(b + 5)) -
+                             hist.begin());
+                break;
+            }
+    }
     // Points-weighted mean height of the near-horizontal voxels around that bin.
     double s = 0, c = 0;
     for (const auto& v : set.voxels) {

@@ -15,8 +15,10 @@ std::vector<uint32_t> unmoved_tracks(const std::vector<Track>& tracks, bool mode
         TrackOrigin o =
             it != origins.end() ? it->second : TrackOrigin{t.centre.head<2>(), 0.f, model_ready};
         o.excursion = std::max(o.excursion, (t.centre.head<2>() - o.at).norm());
-        if (bp.absorb_unmoved_track_s > 0 && o.born_ready && o.excursion <= bp.unmoved_radius &&
-            float(t.scans) * frame_period_s >= bp.absorb_unmoved_track_s)
+        // Born later: a revealed surface; seen since start-up: a thing a person's size.
+        const float limit = o.born_ready ? bp.absorb_unmoved_track_s : bp.absorb_startup_unmoved_s;
+        if (limit > 0 && o.excursion <= bp.unmoved_radius &&
+            float(t.scans) * frame_period_s >= limit)
             unmoved.push_back(t.id);
         live.emplace(t.birth_id, o);
     }

@@ -15,17 +15,24 @@ struct GroundContext {
     float floor_z = std::numeric_limits<float>::quiet_NaN();  // sensor frame, NaN if unknown
     float lowest_elevation = -0.4f;  // rad, lowest beam: nearer floor is out of view
     float highest_elevation = 0.4f;  // rad, highest beam
-    float beam_step = 0.03f;         // rad, widest gap between beams
+    float beam_step = 0.03f;         // rad, mean gap between beams
     int rows = 0;  // image height: an object in the first or last row is cut off (0 = unknown)
     // A tilted sensor's lowest beam, level frame: elevation (rad) per azimuth bin of 2 pi / size
     // from -pi; empty for a level sensor (lowest_elevation everywhere).
     std::vector<float> lowest_elevation_by_az;
+    std::vector<float> highest_elevation_by_az;  // the same for the highest beam
     float lowest_elevation_at(float azimuth) const;
+    float highest_elevation_at(float azimuth) const;
 };
 
 // Shape (4.4.2), always votes: +1 if height, width and length fit a person (and, if the floor is
 // known, the object reaches down to it), else -1.
 int shape_vote(const Object& obj, const ClassifierParams& p, const GroundContext& ground = {});
+
+// The height a person cut off by the field of view must show: the band between the lowest and
+// highest beam at the object's range that a person of p.min_height standing on the floor fills,
+// within [p.min_height_visible, min(p.min_height, p.min_height_clipped)] (issue 14).
+float clipped_min_height(const Object& obj, const ClassifierParams& p, const GroundContext& g);
 
 // Normals (4.4.3): -1 if the mean |n_x| or |n_y| share of the object's voxel normals exceeds
 // p.normals_share (a wall), else 0. `share` receives the larger of the two shares.

@@ -44,6 +44,9 @@ inline const char* to_string(Assignment v) { return to_string(assignment_names()
 struct VoxelParams {
     float radius = 0.2f;     // m, r: a voxel holds points within r of its search point (<= 2r)
     int min_points = 3;      // points, minimum density of a moving voxel (Alg. 2)
+    // Far away a voxel's 2r x 2r square holds fewer pixels than min_points: the minimum is then
+    // that many pixels (at least 1) times this share; 0 = min_points at every range (issue 14).
+    float min_points_pixel_share = 1.0f;
     float min_range = 0.3f;  // m, returns closer than this (sensor mount, dust) are ignored
     float ground_normal_z = 0.9f;  // |n_z| above this (near the floor) marks a ground voxel
     float ground_max_height =
@@ -67,6 +70,10 @@ struct BackgroundParams {
     // this long is a revealed surface, not a person: its object joins the model. 0 = never.
     float absorb_unmoved_track_s = 2.0f;
     float unmoved_radius = 0.3f;  // m
+    // A track seen since start-up that stays within unmoved_radius this long is taken for a
+    // person-sized thing (coat stand, plant, a pillar cut by the view): persons standing from
+    // start-up are tracked this long, and again once they walk. 0 = never (issue 14).
+    float absorb_startup_unmoved_s = 20.0f;
     // Persons walk into view: a track born after start-up is not reported before it has moved
     // hold_unmoved_radius from where it appeared (a revealed corner's centroid jitters less:
     // up to ~0.2 m when persons pass in front of it; a walker is past that when confirmed).
@@ -104,6 +111,12 @@ struct ClassifierParams {
     float max_height = 2.3f;          // m, tallest person
     float min_height = 1.0f;          // m, shortest upright person
     float min_height_clipped = 0.5f;  // m, the same for a person cut off by the field of view
+    // m, least height of a person cut off by the field of view where the view at its range
+    // shows less than min_height_clipped of a person (a head under a narrow view, issue 14)
+    float min_height_visible = 0.12f;
+    // Beam gaps at the object's range taken off min_height (never below min_height_clipped):
+    // a sparse or short person's top and feet fall between beams (issue 14). 0 = fixed.
+    float height_slack_beams = 1.0f;
     float max_width = 1.8f;           // m, arms fully extended
     float max_length = 1.0f;          // m, the short horizontal side of a person
     float max_aspect = 1.2f;          // width may exceed height at most by this factor

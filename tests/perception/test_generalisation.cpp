@@ -1,0 +1,165 @@
+// Issue 14 part 2 on simulated scenes (tests/scenarios): person-sized things present at start-up
+// are not persons for good while a person standing from start-up is tracked; persons cut by a
+// narrow field of view (OS2-128) are found from the band of the view they fill.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "persontrack/ouster/xyz_lut.h"
+#include "persontrack/perception/classifier.h"
+#include "persontrack/perception/pipeline.h"
+#include "persontrack/sim/sensor_motion.h"
+#include "persontrack/sim/simulator.h"
+#include "support/paths.h"
+
+using namespace persontrack;
+
+namespace {
+
+// Frames through make_scan_points + Pipeline with the mount's still accelerometer readings
+// (10 per scan), as replay feeds them; scored as the scorer does (0.5 m, confirmed tracks).
+struct SceneRun {
+    sim::Simulator sim;
+    ouster::XYZLut lut;
+    perception::Pipeline pipe;
+    sim::SimFrame frame;
+    perception::ScanPoints points;
+    perception::FrameResult result;
+
+    SceneRun(const std::string& name, perception::PipelineParams p)
+        : sim(sim::load_scenario(
+                  (pt_test::source_dir() / "tests" / "scenarios" / (name + ".yaml")).string()),
+              1),
+          lut(ouster::make_xyz_lut(sim.info())),
+          pipe((p.frame_period_s = float(sim.frame_period_s()), p)) {}
+
+    void step(int index) {
+        const sim::V3 a = sim::sensor_accel_g(sim.scenario().sensor, 0.0);
+        for (int k = 0; k < 10; ++k) {
+            perception::ImuReading r;
+            r.time_ns = uint64_t(index * 10 + k) * 10000000;
+            r.accel_g[0] = float(a.x());
+            r.accel_g[1] = float(a.y());
+            r.accel_g[2] = float(a.z());
+            pipe.add_imu(r);
+        }
+        sim.frame(index, frame);
+        perception::make_scan_points(frame.scan, lut, sim.info().pixel_shift_by_row, points);
+        result = pipe.process(points);
+    }
+
+    static bool confirmed(const perception::TrackOutput& o) {
+        return o.state == perception::TrackState::Confirmed;
+    }
+
+    // Visible truth persons (within max_range m) this frame, and how many of them a confirmed
+    // track matches.
+    void recall(int& visible, int& matched, double max_range = 1e9) const {
+        for (const sim::ObjectTruth& t : frame.truth.persons) {
+            if (!t.visible || std::hypot(t.x, t.y) > max_range) continue;
+            ++visible;
+            for (const perception::TrackOutput& o : result.tracks)
+                if (confirmed(o) && std::hypot(o.x - t.x, o.y - t.y) <= 0.5) {
+                    ++matched;
+                    break;
+                }
+        }
+    }
+
+    // Confirmed tracks farther than 0.8 m from every truth person: claims of a person where none
+    // is.
+    int false_tracks() const {
+        int n = 0;
+        for (const perception::TrackOutput& o : result.tracks) {
+            if (!confirmed(o)) continue;
+            bool person = false;
+            for (const sim::ObjectTruth& t : frame.truth.persons)
+                person = person || std::hypot(o.x - t.x, o.y - t.y) <= 0.8;
+            n += !person;
+        }
+        return n;
+    }
+};
+
+}  // namespace
+
+TEST_CASE("person-sized things present at start-up stop being persons, a standing person stays",
+          "[perception][generalisation][sim]") {
+    // tests/scenarios/startup-still-things.yaml: a coat stand, a plant and a sign are there
+    // from the first scan, as is a person standing still for 8 s before walking. Without
+    // background.absorb_startup_unmoved_s the things are confirmed persons to the end; with it
+    // they are gone after 20 s, while the person is tracked standing and walking.
+    auto run_scene = [](float startup_s, int& early_false, int& late_false, double& recall) {
+        auto p = perception::preset_params("default");
+        p.background.absorb_startup_unmoved_s = startup_s;
+        SceneRun run("startup-still-things", p);
+        int visible = 0, matched = 0;
+        early_false = late_false = 0;
+        for (int i = 0; i < 350; ++i) {
+            run.step(i);
+            if (i >= 10) run.recall(visible, matched);
+            if (i >= 10 && i < 150) early_false += run.false_tracks();
+            if (i >= 250) late_false += run.false_tracks();
+        }
+        recall = visible ? double(matched) / visible : 0.0;
+        INFO("visible " << visible);
+        CHECK(visible >= 300);
+    };
+    int early = 0, late = 0;
+    double recall = 0;
+    run_scene(0.f, early, late, recall);  // the rule off: what the test guards against
+    CHECK(late > 0);
+    run_scene(perception::BackgroundParams{}.absorb_startup_unmoved_s, early, late, recall);
+    CHECK(perception::BackgroundParams{}.absorb_startup_unmoved_s <= 20.f);
+    CHECK(late == 0);
+    CHECK(recall >= 0.9);
+}
+
+TEST_CASE("narrow view: persons cut to their upper body by the view of an OS2-128 are tracked",
+          "[perception][generalisation][sim]") {
+    // tests/scenarios/narrow-fov-corridor.yaml: within 10 m an OS2-128 2 m high sees a person
+    // only above its lowest beam (-11 degrees): the head alone at 2.5 m. The clipped-height rule
+    // takes the band the view shows at the person's range, not a fixed 0.5 m.
+    auto p = perception::preset_params("default");
+    SceneRun run("narrow-fov-corridor", p);
+    int visible = 0, matched = 0, near_visible = 0, near_matched = 0, false_tracks = 0;
+    for (int i = 0; i < 200; ++i) {
+        run.step(i);
+        if (i < 10) continue;
+        run.recall(visible, matched);
+        run.recall(near_visible, near_matched, 8.0);
+        false_tracks += run.false_tracks();
+    }
+    WARN("narrow view: recall " << matched << "/" << visible << ", within 8 m " << near_matched
+                                << "/" << near_visible << ", false track-frames " << false_tracks);
+    // main before the floor fix (b50a078): 94.8 % over the scene (persontrack eval).
+    CHECK(near_visible >= 100);
+    CHECK(double(near_matched) / near_visible >= 0.95);
+    CHECK(double(matched) / visible >= 0.96);
+    CHECK(false_tracks <= 10);
+}
+
+TEST_CASE("the clipped-height rule asks for the band the view shows at the object's range",
+          "[perception][generalisation]") {
+    // An OS2-128's beams span +-11.1 degrees; the sensor is 2 m above the floor. At 2.6 m a
+    // 1.0 m person is wholly below the lowest beam, so a cut-off object need only show
+    // min_height_visible; at 12 m the whole lower metre is in view: min_height_clipped again;
+    // with no floor known the rule stays the fixed one.
+    perception::ClassifierParams p;
+    perception::GroundContext g;
+    g.floor_z = -2.0f;
+    g.lowest_elevation = -0.194f;
+    g.highest_elevation = 0.194f;
+    perception::Object o;
+    o.centroid = Eigen::Vector3f(2.6f, 0.f, -0.4f);
+    CHECK(perception::clipped_min_height(o, p, g) == Approx(p.min_height_visible));
+    o.centroid = Eigen::Vector3f(0.f, 12.f, -1.2f);
+    CHECK(perception::clipped_min_height(o, p, g) == Approx(p.min_height_clipped));
+    o.centroid = Eigen::Vector3f(7.f, 0.f, -1.f);  // from 0.63 m above the floor: 0.37 m of it
+    CHECK(perception::clipped_min_height(o, p, g) ==
+          Approx(1.0f - (2.0f - 7.f * std::tan(0.194f))).margin(0.01));
+    g.floor_z = std::numeric_limits<float>::quiet_NaN();
+    o.centroid = Eigen::Vector3f(2.6f, 0.f, -0.4f);
+    CHECK(perception::clipped_min_height(o, p, g) == Approx(p.min_height_clipped));
+}
