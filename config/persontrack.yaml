@@ -70,6 +70,9 @@ pipeline:
     # radius: 0.2
     # Minimum density of a moving voxel (Alg. 2) (points; 0 <= x <= 1000000)
     # min_points: 3
+    # Far away, where a voxel's 2r x 2r square holds fewer pixels than min_points, the minimum
+    # is that many pixels (at least 1) times this share; 0 = min_points always (0 <= x <= 1000)
+    # min_points_pixel_share: 1.0
     # Returns closer than this (sensor mount, dust) are ignored (m; 0 <= x <= 1000)
     # min_range: 0.3
     # |n_z| above this (near the floor) marks a ground voxel (0 <= x <= 1)
@@ -102,6 +105,11 @@ pipeline:
     # absorb_unmoved_track_s: 2.0
     # The radius of absorb_unmoved_track_s (m; 0 <= x <= 1000)
     # unmoved_radius: 0.3
+    # A track seen since start-up that stays within unmoved_radius this long is a person-sized
+    # thing (coat stand, plant, a pillar cut by the view), not a person: its object joins the
+    # model; a person standing from start-up is tracked again once it walks. 0 = never (s; 0 <=
+    # x <= 1000000; paper: 0.0)
+    # absorb_startup_unmoved_s: 2e+01
     # Persons walk into view: a track born after start-up is not reported before it has moved
     # hold_unmoved_radius from where it appeared (a revealed corner's centroid jitters less: up
     # to ~0.2 m when persons pass in front of it; a walker is past that when confirmed) (paper:
@@ -156,6 +164,13 @@ pipeline:
     # min_height: 1.0
     # The same for a person cut off by the field of view (m; 0 <= x <= 1000)
     # min_height_clipped: 0.5
+    # Least height of a person cut off by the field of view where the beams at its range show
+    # less of a person standing on the floor than min_height_clipped (a head under a narrow
+    # view) (m; 0 <= x <= 1000)
+    # min_height_visible: 0.12
+    # Beam gaps at the object's range taken off min_height (never below min_height_clipped): a
+    # far or short person's top and feet fall between beams (beam gaps; 0 <= x <= 1000)
+    # height_slack_beams: 1.0
     # Widest person (arms fully extended) (m; 0 <= x <= 1000)
     # max_width: 1.8
     # The short horizontal side of a person (m; 0 <= x <= 1000)
