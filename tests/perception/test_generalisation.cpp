@@ -6,9 +6,9 @@
 #include <limits>
 #include <string>
 
-#include "persontrack/ouster/xyz_lut.h"
 #include "persontrack/perception/classifier.h"
 #include "persontrack/perception/pipeline.h"
+#include "persontrack/perception/point_lut.h"
 #include "persontrack/sim/sensor_motion.h"
 #include "persontrack/sim/simulator.h"
 #include "support/paths.h"
@@ -21,7 +21,7 @@ namespace {
 // (10 per scan), as replay feeds them; scored as the scorer does (0.5 m, confirmed tracks).
 struct SceneRun {
     sim::Simulator sim;
-    ouster::XYZLut lut;
+    perception::PointLut lut;
     perception::Pipeline pipe;
     sim::SimFrame frame;
     perception::ScanPoints points;
@@ -31,7 +31,7 @@ struct SceneRun {
         : sim(sim::load_scenario(
                   (pt_test::source_dir() / "tests" / "scenarios" / (name + ".yaml")).string()),
               1),
-          lut(ouster::make_xyz_lut(sim.info())),
+          lut(perception::make_point_lut(sim.info())),
           pipe((p.frame_period_s = float(sim.frame_period_s()), p)) {}
 
     void step(int index) {
@@ -45,7 +45,7 @@ struct SceneRun {
             pipe.add_imu(r);
         }
         sim.frame(index, frame);
-        perception::make_scan_points(frame.scan, lut, sim.info().pixel_shift_by_row, points);
+        perception::make_scan_points(frame.scan, lut, points);
         result = pipe.process(points);
     }
 
