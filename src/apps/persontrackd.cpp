@@ -23,9 +23,11 @@ struct Args {
 void add_options(CLI::App& app, Args& a) {
     app.set_version_flag("--version", PERSONTRACK_VERSION);
     app.add_option("-c,--config", a.config_path, "YAML config (see config/persontrack.yaml)");
-    app.add_flag("--check-config", a.check,
-                 "validate the config and load the metadata file (or --replay's X.json) as the "
-                 "start would, then exit (0 ok, 78 config, 65 bad metadata, 66 missing)");
+    app.add_flag(
+        "--check-config", a.check,
+        "validate the config and load the metadata file (or --replay's X.json) as the "
+        "start would (and the output.mqtt files), then exit (0 ok, 78 config or an unreadable "
+        "MQTT file, 65 bad metadata, 66 missing)");
     app.add_option("--set", a.sets, "override one key: key.path=value (repeatable)");
     app.add_option("--replay", a.replay,
                    "feed FILE.pcap through the daemon instead of UDP sockets");
@@ -111,6 +113,7 @@ int main(int argc, char** argv) {
         for (const auto& s : a.sets) options.overrides.push_back(pd::parse_override(s));
         config = pd::load_config(a.config_path, options.overrides);
         if (a.replay.empty()) pd::check_environment(config);
+        pd::check_mqtt_files(config);
     } catch (const pd::ConfigError& e) {
         std::cerr << "persontrackd: " << e.what() << "\n";
         return persontrack::kExitConfig;

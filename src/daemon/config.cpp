@@ -2,9 +2,15 @@
 // problem as "FILE:LINE:COL: key.path: what is wrong".
 #include "persontrack/daemon/config.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -94,9 +100,8 @@ struct Schema {
     std::map<std::string, bool> sections;  // every proper prefix of a leaf
 
     Schema() {
-        for (auto keys :
-             {detail::daemon_keys(), detail::sensor_configure_keys(), detail::pipeline_keys(),
-              detail::mqtt_keys(), detail::zone_keys()})
+        for (auto keys : {detail::daemon_keys(), detail::sensor_configure_keys(),
+                          detail::pipeline_keys(), detail::mqtt_keys(), detail::zone_keys()})
             for (auto& k : keys) {
                 for (size_t dot = k.path.find('.'); dot != std::string::npos;
                      dot = k.path.find('.', dot + 1))
@@ -118,6 +123,7 @@ void apply(DaemonConfig& c, const std::string& path, const YAML::Node& value,
     if (auto it = s.leaves.find(path); it != s.leaves.end()) {
         it->second(c, value, place);
         c.given[path] = YAML::Dump(value);
+        c.where[path] = place.where();
         return;
     }
     if (!s.sections.count(path)) {
@@ -248,6 +254,41 @@ void check_environment(const DaemonConfig& c) {
     if (!std::filesystem::is_regular_file(c.sensor.metadata, ec))
         throw ConfigError(c.metadata_where + ": sensor.metadata: file '" + c.sensor.metadata +
                           "' not found (set sensor.host to fetch it from the sensor)");
+}
+
+namespace {
+
+// "" when `path` can be opened for reading as a regular file, else why not. O_NONBLOCK: a FIFO
+// given by mistake is refused instead of waited on.
+std::string unreadable(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) return std::strerror(errno);
+    struct stat st {};
+    const bool regular = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
+    const bool dir = S_ISDIR(st.st_mode);
+    ::close(fd);
+    if (regular) return "";
+    return dir ? "is a directory" : "not a regular file";
+}
+
+}  // namespace
+
+void check_mqtt_files(const DaemonConfig& c) {
+    const MqttConfig& m = c.output.mqtt;
+    if (m.url.empty()) return;
+    const std::pair<const char*, const std::string*> files[] = {
+        {"output.mqtt.ca_file", &m.ca_file},
+        {"output.mqtt.cert_file", &m.cert_file},
+        {"output.mqtt.key_file", &m.key_file},
+        {"output.mqtt.password_file", &m.password_file}};
+    for (const auto& [key, file] : files) {
+        if (file->empty()) continue;
+        const std::string why = unreadable(*file);
+        if (why.empty()) continue;
+        const auto it = c.where.find(key);
+        throw ConfigError((it == c.where.end() ? c.source : it->second) + ": " + key +
+                          ": cannot read '" + *file + "': " + why);
+    }
 }
 
 }  // namespace persontrack::daemon

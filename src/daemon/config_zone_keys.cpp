@@ -8,10 +8,12 @@ namespace {
     [](DaemonConfig & c) -> auto& { return c.member; }
 
 // A pose value: setting any of them puts the tracks into the site frame.
-Setter site_key(double& (*get)(DaemonConfig&), double lo, double hi) {
-    return [get, lo, hi](DaemonConfig& c, const YAML::Node& n, const Place& p) {
+// `tilt`: pitch or roll, which then replace the levelling's estimate (docs/zones.md).
+Setter site_key(double& (*get)(DaemonConfig&), double lo, double hi, bool tilt = false) {
+    return [get, lo, hi, tilt](DaemonConfig& c, const YAML::Node& n, const Place& p) {
         get(c) = read_double(n, p, lo, hi);
         c.site.set = true;
+        c.site.tilt_given = c.site.tilt_given || tilt;
     };
 }
 
@@ -47,8 +49,8 @@ std::vector<Key> zone_keys() {
         {"site.y", site_key(y, -1e5, 1e5)},
         {"site.z", site_key(z, -1e4, 1e4)},
         {"site.yaw_deg", site_key(yaw, -360, 360)},
-        {"site.pitch_deg", site_key(pitch, -90, 90)},
-        {"site.roll_deg", site_key(roll, -180, 180)},
+        {"site.pitch_deg", site_key(pitch, -90, 90, true)},
+        {"site.roll_deg", site_key(roll, -180, 180, true)},
         {"zones.file", zones_file},
         {"zones.state_file", string_key(PT_FIELD(zones.state_file))},
         {"zones.history_db", string_key(PT_FIELD(zones.history_db))},

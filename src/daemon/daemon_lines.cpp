@@ -6,6 +6,7 @@
 
 #include "daemon_state.h"
 #include "daemon_status.h"
+#include "daemon_zones.h"
 #include "persontrack/output/track_json.h"
 
 namespace persontrack::daemon {
@@ -40,13 +41,16 @@ std::string daemon_version_line(const ouster::SensorInfo& info, const std::strin
     j["udp_profile_lidar"] = ouster::to_string(info.udp_profile_lidar);
     j["timestamp_mode"] = info.timestamp_mode.empty() ? "unknown" : info.timestamp_mode;
     j["frame"] = site.set ? "site" : level_frame ? "level" : "sensor";
-    if (site.set)  // the pose, so a client can go back to the sensor frame (docs/zones.md)
-        j["site"] = {{"x", site.pose.x},
-                     {"y", site.pose.y},
-                     {"z", site.pose.z},
-                     {"yaw_deg", site.pose.yaw_deg},
-                     {"pitch_deg", site.pose.pitch_deg},
-                     {"roll_deg", site.pose.roll_deg}};
+    if (site.set) {  // the pose in use, so a client can go back to the sensor frame
+        const zones::SitePose p = site_pose(site, tilt);
+        j["site"] = {{"x", p.x},
+                     {"y", p.y},
+                     {"z", p.z},
+                     {"yaw_deg", p.yaw_deg},
+                     {"pitch_deg", centi(p.pitch_deg)},
+                     {"roll_deg", centi(p.roll_deg)},
+                     {"tilt_from", site_tilt_from(site, tilt)}};
+    }
     add_tilt(j, tilt);
     return j.dump();
 }
@@ -140,6 +144,16 @@ std::string daemon_status_line(const StatusInputs& s) {
                      {"frames_sent", s.http->frames_sent},
                      {"frames_skipped", s.http->frames_skipped},
                      {"viewers_dropped_slow", s.http->viewers_dropped_slow}};
+    if (s.zone_store) {
+        const ZoneStoreCounters& z = *s.zone_store;
+        j["zone_store"] = {{"saves", z.saves},
+                           {"save_errors", z.save_errors},
+                           {"superseded", z.superseded},
+                           {"rows", z.rows},
+                           {"history_errors", z.history_errors},
+                           {"rows_dropped", z.rows_dropped},
+                           {"busy_s", std::round(z.busy_s * 10) / 10}};
+    }
     return j.dump();
 }
 

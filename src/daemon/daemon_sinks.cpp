@@ -35,9 +35,13 @@ output::MqttSinkOptions mqtt_options(const MqttConfig& m, const std::string& ser
                                      "'");
         if (!o.password.empty() && o.password.back() == '\r') o.password.pop_back();
     }
-    for (const std::string& f : {m.ca_file, m.cert_file, m.key_file})
-        if (!f.empty() && !std::ifstream(f))
-            throw std::runtime_error("output.mqtt: cannot read '" + f + "'");
+    const std::pair<const char*, const std::string*> files[] = {
+        {"output.mqtt.ca_file", &m.ca_file},
+        {"output.mqtt.cert_file", &m.cert_file},
+        {"output.mqtt.key_file", &m.key_file}};
+    for (const auto& [key, f] : files)  // gone since the start's check_mqtt_files, or on reload
+        if (!f->empty() && !std::ifstream(*f))
+            throw std::runtime_error(std::string(key) + ": cannot read '" + *f + "'");
     o.topic_prefix = m.topic_prefix.empty() ? "persontrack/" + sn : m.topic_prefix;
     o.queue_messages = static_cast<size_t>(m.queue_messages);
     o.keepalive_s = m.keepalive_s;

@@ -11,6 +11,7 @@
 #include "persontrack/numeric.h"
 #include "persontrack/output/http_server.h"
 #include "persontrack/output/mqtt_sink.h"
+#include "zone_store.h"
 
 namespace persontrack::daemon {
 
@@ -29,6 +30,7 @@ struct StatusInputs {
     double last_packet_age_s = 0;  // since the last datagram on the lidar port (or the start)
     std::optional<output::MqttCounters> mqtt;  // when output.mqtt.url is set
     std::optional<output::HttpCounters> http;  // when output.http.listen is set
+    std::optional<ZoneStoreCounters> zone_store;  // when a zone state file or history is set
 };
 
 std::string daemon_status_line(const StatusInputs& inputs);

@@ -34,8 +34,12 @@ Steady::duration status_period_of(const OutputConfig& o) {
         std::chrono::duration<double>(o.status_interval_s));
 }
 
+// With a site the pipeline hands over sensor-frame tracks and the site pose levels them
+// (docs/zones.md): pipeline.level.level_frame_tracks is for streams without a site.
 perception::PipelineParams effective_params(const DaemonConfig& c, const ouster::SensorInfo& info) {
-    return params_for_sensor(c.pipeline, !c.frame_period_set, info);
+    perception::PipelineParams p = params_for_sensor(c.pipeline, !c.frame_period_set, info);
+    if (c.site.set) p.level.level_frame_tracks = false;
+    return p;
 }
 
 }  // namespace
@@ -58,6 +62,10 @@ public:
         }
         zones_.configure(s.config, Steady::now());
         live_.status(daemon_status_line(status_inputs(Steady::now())), scene());
+        if (s.config.site.set && s.config.pipeline.level.level_frame_tracks)
+            spdlog::warn(
+                "pipeline.level.level_frame_tracks: ignored with a site: tracks are in the site "
+                "frame, levelled by site.pitch_deg/roll_deg or else the tilt estimate");
     }
 
     void run() {
@@ -109,6 +117,7 @@ private:
         notify_reloading();
         try {
             DaemonConfig fresh = load_config(s_.options.config_path, s_.options.overrides);
+            check_mqtt_files(fresh);
             tracker_.set_params(effective_params(fresh, geometry_));
             if (s_.tcp)
                 s_.tcp->set_limits(fresh.output.tcp.queue_lines,
@@ -322,6 +331,7 @@ private:
         }
         st.mqtt = sinks_.mqtt_counters();
         if (s_.http) st.http = s_.http->counters();
+        st.zone_store = zones_.store_counters();
         return st;
     }
 

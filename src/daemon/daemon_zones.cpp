@@ -7,7 +7,6 @@
 #include <filesystem>
 
 #include "persontrack/daemon/logging.h"
-#include "persontrack/zones/history.h"
 #include "persontrack/zones/site.h"
 #include "persontrack/zones/state_file.h"
 #include "persontrack/zones/zone_json.h"
@@ -45,7 +44,30 @@ zones::ZoneState carried(const zones::ZoneSet& old_set, const zones::ZoneState& 
 
 double unix_s(uint64_t ns) { return double(ns) * 1e-9; }
 
+// "lobby 3, cafe 0" for the count zones the file had.
+std::string occupancy_list(const zones::ZoneSet& set, const std::vector<int64_t>& occupancy) {
+    std::string out;
+    for (size_t i = 0; i < set.zones.size() && i < occupancy.size(); ++i)
+        if (set.zones[i].kind == zones::ZoneKind::Count && occupancy[i] >= 0)
+            out +=
+                (out.empty() ? "" : ", ") + set.zones[i].name + " " + std::to_string(occupancy[i]);
+    return out.empty() ? "none recorded" : out;
+}
+
 }  // namespace
+
+zones::SitePose site_pose(const SiteConfig& site, const perception::Tilt& tilt) {
+    zones::SitePose p = site.pose;
+    if (!site.tilt_given && tilt.source != perception::TiltSource::None) {
+        p.pitch_deg = tilt.pitch_deg;
+        p.roll_deg = tilt.roll_deg;
+    }
+    return p;
+}
+
+const char* site_tilt_from(const SiteConfig& site, const perception::Tilt& tilt) {
+    return site.tilt_given ? "site" : perception::to_string(tilt.source);
+}
 
 std::string state_file_of(const ZonesConfig& z) {
     if (z.state_file != "auto") return z.state_file;
@@ -66,15 +88,19 @@ ZoneOutput::ZoneOutput() = default;
 ZoneOutput::~ZoneOutput() = default;
 
 void ZoneOutput::configure(const DaemonConfig& c, Clock::time_point now) {
-    site_ = c.site.set;
-    pose_ = c.site.pose;
+    site_ = c.site;
     state_ = configured_ ? carried(zones_, state_, c.zones.set) : zones::make_state(c.zones.set);
     zones_ = c.zones.set;
     const std::string state_file = zones_.zones.empty() ? "" : state_file_of(c.zones);
     if (!configured_ && !state_file.empty()) {
         try {
-            const int n = zones::restore_totals(state_file, zones_, state_);
-            if (n > 0) spdlog::info("zone totals of {} zones continued from {}", n, state_file);
+            std::vector<int64_t> occupancy;
+            const int n = zones::restore_totals(state_file, zones_, state_, &occupancy);
+            if (n > 0)
+                spdlog::info(
+                    "zone totals of {} zones continued from {} (occupancy at the save: {}; "
+                    "occupancy restarts from the tracks seen)",
+                    n, state_file, occupancy_list(zones_, occupancy));
         } catch (const zones::StateFileError& e) {
             spdlog::error("{}; counting from zero (the file is kept as {}.bad)", e.what(),
                           state_file);
@@ -83,16 +109,10 @@ void ZoneOutput::configure(const DaemonConfig& c, Clock::time_point now) {
         }
     }
     state_file_ = state_file;
-    const std::string db = zones_.zones.empty() ? "" : history_db_of(c.zones);
-    history_.reset();
     history_days_ = c.zones.history_days;
-    if (!db.empty() && history_days_ > 0) {
-        try {
-            history_ = std::make_unique<zones::HistoryDb>(db);
-        } catch (const zones::HistoryError& e) {
-            spdlog::error("zones.history_db: {}; no counts history", e.what());
-        }
-    }
+    history_db_ = zones_.zones.empty() || history_days_ <= 0 ? "" : history_db_of(c.zones);
+    if (!store_ && (!state_file_.empty() || !history_db_.empty()))
+        store_ = std::make_unique<ZoneStore>();
     const auto interval = std::chrono::duration_cast<Clock::duration>(
         std::chrono::duration<double>(c.output.counts_interval_s));
     if (!configured_ || interval != interval_) {
@@ -104,7 +124,7 @@ void ZoneOutput::configure(const DaemonConfig& c, Clock::time_point now) {
 }
 
 void ZoneOutput::apply(perception::FrameResult& result, uint64_t host_time_ns) {
-    if (site_) zones::tracks_to_site(pose_, result);
+    if (site_.set) zones::tracks_to_site(site_pose(site_, result.tilt), result);
     if (zones_.zones.empty()) return;
     std::vector<TrackPoint> points = points_of(result.tracks);
     const std::vector<bool> keep = zones::reported(zones_, state_, points);
@@ -133,8 +153,21 @@ std::string ZoneOutput::tick(Clock::time_point now, uint64_t host_time_ns) {
 }
 
 void ZoneOutput::write_interval(uint64_t host_time_ns, double interval_s) {
-    save(host_time_ns);
-    if (!history_) return;
+    if (!store_) return;
+    ZoneWrite w;
+    if (!state_file_.empty()) {
+        w.state_path = state_file_;
+        w.state_text = zones::totals_text(zones_, state_, host_time_ns);
+    }
+    if (!history_db_.empty()) {
+        w.history_path = history_db_;
+        w.rows = rows_of(host_time_ns, interval_s);
+        w.prune_before_s = unix_s(host_time_ns) - history_days_ * 86400;
+    }
+    store_->submit(std::move(w));
+}
+
+std::vector<zones::HistoryRow> ZoneOutput::rows_of(uint64_t host_time_ns, double interval_s) const {
     std::vector<zones::HistoryRow> rows;
     for (size_t i = 0; i < zones_.zones.size(); ++i) {
         const zones::Zone& z = zones_.zones[i];
@@ -144,12 +177,7 @@ void ZoneOutput::write_interval(uint64_t host_time_ns, double interval_s) {
                         zones::to_string(z.kind), c.entries, c.exits, zones::occupancy(state_, i),
                         c.visits, c.dwell_sum_s});
     }
-    try {
-        history_->append(rows);
-        history_->prune(unix_s(host_time_ns) - history_days_ * 86400);
-    } catch (const zones::HistoryError& e) {
-        log_limited(spdlog::level::err, "zone-history", e.what());
-    }
+    return rows;
 }
 
 void ZoneOutput::finish(uint64_t host_time_ns) {
@@ -158,13 +186,9 @@ void ZoneOutput::finish(uint64_t host_time_ns) {
                    std::chrono::duration<double>(Clock::now() - interval_start_).count());
 }
 
-void ZoneOutput::save(uint64_t host_time_ns) {
-    if (state_file_.empty()) return;
-    try {
-        zones::save_totals(state_file_, zones_, state_, host_time_ns);
-    } catch (const zones::StateFileError& e) {
-        log_limited(spdlog::level::err, "zone-state", e.what());
-    }
+std::optional<ZoneStoreCounters> ZoneOutput::store_counters() const {
+    if (!store_) return std::nullopt;
+    return store_->counters();
 }
 
 }  // namespace persontrack::daemon

@@ -1,21 +1,20 @@
 // Internal: the worker's zone stage. Before a scan's TRACKS line: tracks into the site frame and
 // exclude zones applied; after it: the scan's ZONE lines; every output.counts_interval_s a
-// COUNTS line, the totals saved to the state file and a row per zone appended to the history.
+// COUNTS line, then the totals and a row per zone handed to the ZoneStore's thread (the worker
+// never waits for a disk).
 #pragma once
 
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "persontrack/daemon/config.h"
 #include "persontrack/perception/frame_result.h"
 #include "persontrack/zones/engine.h"
+#include "zone_store.h"
 
-namespace persontrack::daemon {}  // namespace persontrack::daemon
-namespace persontrack::zones {
-class HistoryDb;
-}  // namespace persontrack::zones
 namespace persontrack::daemon {
 
 class ZoneOutput {
@@ -36,17 +35,19 @@ public:
     void finish(uint64_t host_time_ns);
     const zones::ZoneSet& zone_set() const { return zones_; }
     const zones::ZoneState& zone_state() const { return state_; }
+    // The writer's counters (STATUS "zone_store") while a state file or history is set.
+    std::optional<ZoneStoreCounters> store_counters() const;
 
 private:
     void write_interval(uint64_t host_time_ns, double interval_s);
-    void save(uint64_t host_time_ns);
+    std::vector<zones::HistoryRow> rows_of(uint64_t host_time_ns, double interval_s) const;
 
-    zones::SitePose pose_;
-    bool site_ = false;
+    SiteConfig site_;
     zones::ZoneSet zones_;
     zones::ZoneState state_;
     std::string state_file_;
-    std::unique_ptr<zones::HistoryDb> history_;
+    std::string history_db_;
+    std::unique_ptr<ZoneStore> store_;
     double history_days_ = 90;
     bool configured_ = false;
     Clock::duration interval_{};
@@ -54,6 +55,12 @@ private:
     Clock::time_point interval_start_{};
     std::vector<std::string> events_;
 };
+
+// The pose tracks reach the site frame with (docs/zones.md): site.pitch_deg / roll_deg when
+// either is given, else the levelling's estimate (docs/tilt.md) once there is one, else level.
+zones::SitePose site_pose(const SiteConfig& site, const perception::Tilt& tilt);
+// Where that pitch and roll came from: "site", "imu", "floor" or "none".
+const char* site_tilt_from(const SiteConfig& site, const perception::Tilt& tilt);
 
 // "auto" state file: $STATE_DIRECTORY/zone-totals.json (systemd's StateDirectory=), else none.
 std::string state_file_of(const ZonesConfig& z);

@@ -44,7 +44,9 @@ void fsync_dir(const std::string& path) {
     ::close(fd);
 }
 
-Json totals_json(const ZoneSet& zones, const ZoneState& state, uint64_t host_time_ns) {
+}  // namespace
+
+std::string totals_text(const ZoneSet& zones, const ZoneState& state, uint64_t host_time_ns) {
     Json j;
     j["format"] = "persontrack-zone-totals";
     j["version"] = 1;
@@ -57,21 +59,24 @@ Json totals_json(const ZoneSet& zones, const ZoneState& state, uint64_t host_tim
                         {"entries", c.entries},
                         {"exits", c.exits},
                         {"visits", c.visits},
-                        {"dwell_sum_s", c.dwell_sum_s}});
+                        {"dwell_sum_s", c.dwell_sum_s},
+                        {"occupancy", occupancy(state, i)}});
     }
     j["zones"] = std::move(list);
-    return j;
+    return j.dump() + "\n";
 }
-
-}  // namespace
 
 void save_totals(const std::string& path, const ZoneSet& zones, const ZoneState& state,
                  uint64_t host_time_ns) {
+    write_atomically(path, totals_text(zones, state, host_time_ns));
+}
+
+void write_atomically(const std::string& path, const std::string& text) {
     errno = 0;
     const std::string tmp = path + ".tmp";
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0640);
     if (fd < 0) fail(tmp, "cannot create");
-    write_all(fd, totals_json(zones, state, host_time_ns).dump() + "\n", tmp);
+    write_all(fd, text, tmp);
     if (::fsync(fd) != 0) {
         ::close(fd);
         fail(tmp, "cannot fsync");
@@ -81,7 +86,14 @@ void save_totals(const std::string& path, const ZoneSet& zones, const ZoneState&
     fsync_dir(path);
 }
 
-int restore_totals(const std::string& path, const ZoneSet& zones, ZoneState& state) {
+int restore_totals(const std::string& path, const ZoneSet& zones, ZoneState& state,
+                   std::vector<int64_t>* occupancy_at_save) {
+    std::error_code ec;
+    const auto st = std::filesystem::status(path, ec);
+    if (ec || st.type() == std::filesystem::file_type::not_found) return 0;
+    errno = 0;
+    if (st.type() != std::filesystem::file_type::regular)
+        throw StateFileError(path + ": not a regular file");
     std::ifstream in(path, std::ios::binary);
     if (!in) return 0;
     std::ostringstream text;
@@ -89,6 +101,7 @@ int restore_totals(const std::string& path, const ZoneSet& zones, ZoneState& sta
     errno = 0;
     int restored = 0;
     std::vector<ZoneCounts> total = state.total;  // all or nothing
+    std::vector<int64_t> occupancy(zones.zones.size(), -1);
     try {
         const Json j = Json::parse(text.str());
         if (j.value("format", "") != "persontrack-zone-totals")
@@ -102,12 +115,15 @@ int restore_totals(const std::string& path, const ZoneSet& zones, ZoneState& sta
                     c.exits = z.at("exits").get<int64_t>();
                     c.visits = z.at("visits").get<int64_t>();
                     c.dwell_sum_s = z.at("dwell_sum_s").get<double>();
+                    occupancy[i] =
+                        z.value("occupancy", int64_t(-1));  // files written before it had none
                     ++restored;
                 }
     } catch (const nlohmann::json::exception& e) {
         throw StateFileError(path + ": unreadable zone totals: " + e.what());
     }
     state.total = std::move(total);
+    if (occupancy_at_save) *occupancy_at_save = std::move(occupancy);
     return restored;
 }
 

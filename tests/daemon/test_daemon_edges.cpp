@@ -4,6 +4,7 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/time.h>
 #include <unistd.h>
 
@@ -365,6 +366,57 @@ TEST_CASE("persontrackd --check-config loads the metadata as the start does", "[
     pt_test::Child m({pt_test::persontrackd_bin(), "--config", folder + "/none.yaml"}, log);
     REQUIRE(m.wait(10) == 78);
     CHECK(m.log().find(folder + "/none.yaml: cannot read config file") != std::string::npos);
+}
+
+TEST_CASE("persontrackd --check-config checks the MQTT url and files, naming the key",
+          "[config][e2e][mqtt]") {
+    // Proves --check-config says what the start would refuse about output.mqtt: a URL of the
+    // wrong form, and a CA, certificate, key or password file that cannot be read (missing, a
+    // directory, a FIFO, which must not hang the check): one line naming where and the key, exit
+    // 78; readable files and a good URL pass (the broker is not contacted).
+    const auto dir = pt_test::scratch_dir("check-config-mqtt");
+    const std::string log = (dir / "out.log").string(), yaml = (dir / "p.yaml").string();
+    const std::string ca = (dir / "ca.crt").string(), pw = (dir / "pw").string();
+    const std::string fifo = (dir / "fifo").string();
+    std::ofstream(ca) << "-----BEGIN CERTIFICATE-----\n";
+    std::ofstream(pw) << "secret\n";
+    std::filesystem::remove(fifo);
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    auto check = [&](const std::string& body) {
+        std::ofstream(yaml) << "sensor:\n  metadata: " << small_capture().meta
+                            << "\noutput:\n  mqtt:\n"
+                            << body;
+        pt_test::Child c({pt_test::persontrackd_bin(), "--config", yaml, "--check-config"}, log);
+        const int rc = c.wait(20);
+        return std::make_pair(rc, lines_of(c.log()));
+    };
+    const auto ok = check("    url: mqtts://127.0.0.1:8883\n    ca_file: " + ca +
+                          "\n    password_file: " + pw + "\n");
+    CHECK(ok.first == 0);
+    const auto url = check("    url: http://127.0.0.1:1883\n");
+    CHECK(url.first == 78);
+    REQUIRE(url.second.size() == 1);
+    CHECK(url.second[0].find(yaml + ":5:10: output.mqtt.url: expected mqtt://") !=
+          std::string::npos);
+    const auto missing = check(
+        "    url: mqtts://127.0.0.1:8883\n    ca_file: " + (dir / "none.crt").string() + "\n");
+    CHECK(missing.first == 78);
+    CHECK(missing.second ==
+          std::vector<std::string>{"persontrackd: " + yaml +
+                                   ":6:14: output.mqtt.ca_file: cannot read '" +
+                                   (dir / "none.crt").string() + "': No such file or directory"});
+    const auto folder =
+        check("    url: mqtt://127.0.0.1:1883\n    password_file: " + dir.string() + "\n");
+    CHECK(folder.first == 78);
+    CHECK(folder.second == std::vector<std::string>{"persontrackd: " + yaml +
+                                                    ":6:20: output.mqtt.password_file: cannot "
+                                                    "read '" +
+                                                    dir.string() + "': is a directory"});
+    const auto pipe = check("    url: mqtts://127.0.0.1:8883\n    key_file: " + fifo + "\n");
+    CHECK(pipe.first == 78);
+    REQUIRE(pipe.second.size() == 1);
+    CHECK(pipe.second[0].find("output.mqtt.key_file: cannot read '" + fifo +
+                              "': not a regular file") != std::string::npos);
 }
 
 TEST_CASE("persontrackd log.level: debug adds a line per scan, trace the packet anomalies",

@@ -1,5 +1,7 @@
 // The zone totals' state file (atomic, restored by name and kind, a foreign file refused) and
 // the SQLite counts history (rows appended, pruned, summed per bucket).
+#include <sys/stat.h>
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -59,6 +61,35 @@ TEST_CASE("zone state file: totals saved atomically and continued by name", "[zo
     CHECK(bad.total[0].entries == 0);
     CHECK_THROWS_AS(pz::save_totals((dir / "no-such-dir" / "x.json").string(), set, s, 0),
                     pz::StateFileError);
+}
+
+// The file records who was inside (the occupancy) for the record; a restore continues the
+// totals only: the restarted daemon's tracks have new ids, so its occupancy starts from them.
+// A state path that is a FIFO is refused at once instead of blocking the start on its open().
+TEST_CASE("zone state file: occupancy recorded, not restored, a FIFO refused", "[zones]") {
+    const fs::path dir = pt_test::scratch_dir("zone-state-occupancy");
+    const std::string path = (dir / "zone-totals.json").string();
+    fs::remove(path);
+    pz::ZoneSet set = two_zones();
+    pz::ZoneState s = pz::make_state(set);
+    pz::update(set, s, 0.0, {{7, 2.5, 0.5, 1.0, true}, {8, 3.0, 0.5, 1.0, true}});
+    REQUIRE(pz::occupancy(s, 0) == 2);  // both born inside the lobby
+    s.total[0] = {5, 3, 3, 30};
+    pz::save_totals(path, set, s, 1765800000000000000ull);
+
+    pz::ZoneState r = pz::make_state(set);
+    std::vector<int64_t> at_save;
+    CHECK(pz::restore_totals(path, set, r, &at_save) == 2);
+    REQUIRE(at_save.size() == 2);
+    CHECK(at_save[0] == 2);
+    CHECK(r.total[0].entries == 5);
+    CHECK(pz::occupancy(r, 0) == 0);  // from the tracks this run sees
+
+    const std::string fifo = (dir / "fifo.json").string();
+    fs::remove(fifo);
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    pz::ZoneState f = pz::make_state(set);
+    CHECK_THROWS_WITH(pz::restore_totals(fifo, set, f), Catch::Contains("not a regular file"));
 }
 
 TEST_CASE("zone history: rows per interval, summed per bucket, pruned by age", "[zones]") {

@@ -79,10 +79,10 @@ struct FileConfig {
 struct MqttConfig {
     std::string url;  // "mqtt://host:1883" or "mqtts://host:8883"; "" disables
     std::string ca_file, cert_file, key_file;  // mqtts: CA of the broker; optional client cert
-    std::string client_id;     // "": persontrack-SERIAL
-    std::string username;      // "": no login
+    std::string client_id;                     // "": persontrack-SERIAL
+    std::string username;                      // "": no login
     std::string password_file;  // the password is its first line (never on the command line)
-    std::string topic_prefix;  // "": persontrack/SERIAL
+    std::string topic_prefix;   // "": persontrack/SERIAL
     int queue_messages = 1000;  // QoS 1 lines (zones, counts, errors) held while the broker is away
     int keepalive_s = 30;
     double reconnect_min_s = 0.5;  // backoff, doubling up to reconnect_max_s
@@ -112,7 +112,8 @@ struct LogConfig {
 
 // site.*: the sensor's pose in the building's frame; tracks are reported in it when set.
 struct SiteConfig {
-    bool set = false;  // any site.* key given
+    bool set = false;         // any site.* key given
+    bool tilt_given = false;  // site.pitch_deg or site.roll_deg given; else the levelling's
     zones::SitePose pose;
 };
 
@@ -137,6 +138,7 @@ struct DaemonConfig {
     std::string source = "<defaults>";         // file the config came from, for messages
     std::string metadata_where;                // "FILE:LINE:COL" of sensor.metadata, for messages
     std::map<std::string, std::string> given;  // key path -> value as written (file, then --set)
+    std::map<std::string, std::string> where;  // key path -> "FILE:LINE:COL" it was last set at
 };
 
 // Keys a SIGHUP cannot apply (sockets, metadata and threads are set up at start: sensor.*,
@@ -159,5 +161,9 @@ DaemonConfig parse_config(const std::string& yaml_text, const std::string& sourc
 // Checks what a live start needs (metadata file when no sensor host; sensor.configure needs
 // the host and fixed ports). Throws.
 void check_environment(const DaemonConfig& config);
+// output.mqtt.*_file keys (with a url set): each a readable regular file, else ConfigError
+// "WHERE: output.mqtt.KEY: cannot read 'FILE': why" (exit 78). The url's form is checked when
+// the key is read. For --check-config and the start alike.
+void check_mqtt_files(const DaemonConfig& config);
 
 }  // namespace persontrack::daemon
