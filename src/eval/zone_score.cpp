@@ -26,7 +26,7 @@ void step(const zones::ZoneSet& set, zones::ZoneState& st, Run& run, uint32_t fr
     for (size_t i = 0; i < points.size(); ++i)
         if (keep[i]) kept.push_back(points[i]);
     for (auto& e : zones::update(set, st, double(time_ns) * 1e-9, kept))
-        if (e.how == "crossed") run.events.push_back(e);
+        if (e.how != "born" && e.how != "lost") run.events.push_back(e);  // the counted ones
     std::vector<int64_t> occ;
     for (size_t z = 0; z < set.zones.size(); ++z) occ.push_back(zones::occupancy(st, z));
     run.occupancy[frame_id] = occ;

@@ -31,7 +31,7 @@ ZoneEvent event_of(size_t zone, const char* what, const char* how, int64_t id, d
 }
 
 void count(ZoneState& s, size_t zone, const ZoneEvent& e) {
-    if (e.how != "crossed") return;  // births and losses are not entries or exits
+    if (e.how == "born" || e.how == "lost") return;  // births and losses do not count
     for (auto* c : {&s.interval[zone], &s.total[zone]}) {
         ++(e.event == "enter" || e.event == "in" ? c->entries : c->exits);
         if (e.dwell_s >= 0) {
@@ -48,6 +48,18 @@ ZoneEvent exit_event(size_t zone, const char* how, int64_t id, double entered, d
     return e;
 }
 
+// A track not inside now clearly inside: entered (seen outside before, also before its id was
+// lost and found again) or born there; a visit of its lost id goes on.
+void enter(size_t zi, ZoneTrackState& st, const TrackPoint& t, double time_s,
+           std::vector<ZoneEvent>& out) {
+    const auto was = st.ended.find(t.id);
+    const int place = was == st.ended.end() ? 0 : was->second.place;
+    const bool crossed = st.outside.erase(t.id) > 0 || place < 0;
+    out.push_back(event_of(zi, "enter", crossed ? "crossed" : "born", t.id, time_s, {t.x, t.y}));
+    st.inside[t.id] = Visit{place > 0 ? was->second.visit.entered_s : time_s, {t.x, t.y}};
+    if (was != st.ended.end()) st.ended.erase(was);
+}
+
 void update_count_zone(const ZoneSet& zs, size_t zi, ZoneTrackState& st, double time_s,
                        const std::vector<TrackPoint>& tracks, std::vector<ZoneEvent>& out) {
     const double half = zs.hysteresis_m / 2;
@@ -56,16 +68,18 @@ void update_count_zone(const ZoneSet& zs, size_t zi, ZoneTrackState& st, double 
         const double d = depth(zs.zones[zi], t);
         auto it = st.inside.find(t.id);
         if (it == st.inside.end() && d >= half) {
-            const bool crossed = st.outside.erase(t.id) > 0;
-            out.push_back(
-                event_of(zi, "enter", crossed ? "crossed" : "born", t.id, time_s, {t.x, t.y}));
-            st.inside[t.id] = Visit{time_s, {t.x, t.y}};
+            enter(zi, st, t, time_s, out);
         } else if (d <= -half) {
             if (it != st.inside.end()) {
                 out.push_back(
                     exit_event(zi, "crossed", t.id, it->second.entered_s, time_s, {t.x, t.y}));
                 st.inside.erase(it);
+            } else if (auto was = st.ended.find(t.id);
+                       was != st.ended.end() && was->second.place > 0) {
+                out.push_back(exit_event(zi, "unseen", t.id, was->second.visit.entered_s, time_s,
+                                         {t.x, t.y}));
             }
+            st.ended.erase(t.id);
             st.outside.insert(t.id);
         } else if (it != st.inside.end()) {
             it->second.at = {t.x, t.y};
@@ -83,6 +97,12 @@ void update_line(const ZoneSet& zs, size_t zi, ZoneTrackState& st, double time_s
         if (std::abs(d) < zs.hysteresis_m / 2) continue;  // on the line: no side yet
         const int side = d > 0 ? 1 : -1;
         auto it = st.sides.find(t.id);
+        if (it == st.sides.end()) {  // new, or its lost id found again: the side it had then
+            const auto was = st.ended.find(t.id);
+            if (was != st.ended.end() && was->second.has_side)
+                it = st.sides.emplace(t.id, was->second.side).first;
+            if (was != st.ended.end()) st.ended.erase(was);
+        }
         if (it != st.sides.end() && it->second.side != side &&
             crosses_polyline(z.points, it->second.anchor, p))  // not around an end
             out.push_back(event_of(zi, side > 0 ? "in" : "out", "crossed", t.id, time_s, p));
@@ -90,22 +110,72 @@ void update_line(const ZoneSet& zs, size_t zi, ZoneTrackState& st, double time_s
     }
 }
 
-// Tracks no longer listed: their visits end ("lost"), their line sides are forgotten.
-void end_tracks(size_t zi, ZoneTrackState& st, const std::set<int64_t>& now, double time_s,
+// The ended track's last place was predicted (coasting) on the other side of a line: it left
+// the view across it (a doorway, out of range); its side is the predicted one.
+void end_side(const Zone& z, double half, size_t zi, int64_t id, const LineSide& was,
+              const TrackPoint* last, double time_s, EndedTrack& e, std::vector<ZoneEvent>& out) {
+    e.has_side = true;
+    e.side = was;
+    if (!last || last->seen || !in_band(z, last->z)) return;
+    const Point2 p{last->x, last->y};
+    const double d = polyline_signed_distance(z.points, p);
+    const int side = d > 0 ? 1 : -1;
+    if (std::abs(d) < half || side == was.side || !crosses_polyline(z.points, was.anchor, p))
+        return;
+    out.push_back(event_of(zi, side > 0 ? "in" : "out", "coasted", id, time_s, p));
+    e.side = LineSide{side, p};
+}
+
+// Tracks no longer listed: their visits end ("lost", or "coasted" out when the track's last,
+// predicted, place was outside: it left unseen, e.g. through a doorway); what they were to the
+// zone is kept kRememberEndedS for an id the tracker finds again.
+void end_tracks(const ZoneSet& zs, size_t zi, ZoneTrackState& st, const std::set<int64_t>& now,
+                const std::map<int64_t, TrackPoint>& last, double time_s,
                 std::vector<ZoneEvent>& out) {
+    const Zone& z = zs.zones[zi];
+    const double half = zs.hysteresis_m / 2;
+    auto last_of = [&](int64_t id) -> const TrackPoint* {
+        const auto it = last.find(id);
+        return it == last.end() || it->second.seen ? nullptr : &it->second;
+    };
     for (auto it = st.inside.begin(); it != st.inside.end();) {
         if (now.count(it->first)) {
             ++it;
             continue;
         }
         const Visit& v = it->second;
-        out.push_back(exit_event(zi, "lost", it->first, v.entered_s, time_s, v.at));
+        const TrackPoint* p = last_of(it->first);
+        const bool left = p && depth(z, *p) <= -half;
+        out.push_back(exit_event(zi, left ? "coasted" : "lost", it->first, v.entered_s, time_s,
+                                 left ? Point2{p->x, p->y} : v.at));
+        EndedTrack& e = st.ended[it->first];
+        e.ended_s = time_s;
+        e.place = left ? -1 : 1;
+        e.visit = v;
         it = st.inside.erase(it);
     }
-    for (auto it = st.outside.begin(); it != st.outside.end();)
-        it = now.count(*it) ? std::next(it) : st.outside.erase(it);
-    for (auto it = st.sides.begin(); it != st.sides.end();)
-        it = now.count(it->first) ? std::next(it) : st.sides.erase(it);
+    for (auto it = st.outside.begin(); it != st.outside.end();) {
+        if (now.count(*it)) {
+            ++it;
+            continue;
+        }
+        EndedTrack& e = st.ended[*it];
+        e.ended_s = time_s;
+        e.place = -1;
+        it = st.outside.erase(it);
+    }
+    for (auto it = st.sides.begin(); it != st.sides.end();) {
+        if (now.count(it->first)) {
+            ++it;
+            continue;
+        }
+        EndedTrack& e = st.ended[it->first];
+        e.ended_s = time_s;
+        end_side(z, half, zi, it->first, it->second, last_of(it->first), time_s, e, out);
+        it = st.sides.erase(it);
+    }
+    for (auto it = st.ended.begin(); it != st.ended.end();)
+        it = time_s - it->second.ended_s > kRememberEndedS ? st.ended.erase(it) : std::next(it);
 }
 
 }  // namespace
@@ -155,13 +225,15 @@ std::vector<ZoneEvent> update(const ZoneSet& zones, ZoneState& state, double tim
     for (size_t zi = 0; zi < zones.zones.size(); ++zi) {
         ZoneTrackState& st = state.per_zone[zi];
         const size_t first = out.size();
-        end_tracks(zi, st, now, time_s, out);
+        end_tracks(zones, zi, st, now, state.last, time_s, out);
         if (zones.zones[zi].kind == ZoneKind::Count)
             update_count_zone(zones, zi, st, time_s, tracks, out);
         else if (zones.zones[zi].kind == ZoneKind::Line)
             update_line(zones, zi, st, time_s, tracks, out);
         for (size_t k = first; k < out.size(); ++k) count(state, zi, out[k]);
     }
+    state.last.clear();
+    for (const auto& t : tracks) state.last[t.id] = t;
     return out;
 }
 

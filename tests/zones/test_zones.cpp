@@ -131,6 +131,82 @@ TEST_CASE("zones: a track born or lost inside is no entry or exit, occupancy is 
     CHECK(r.state.total[0].exits == 0);
 }
 
+// The tracker's re-identification gives a person found again (within pipeline.tracker.revive_s)
+// the id of the track it lost: a crossing made while the id was gone is counted when it comes
+// back on the other side; an id found again on the same side counts nothing; after
+// kRememberEndedS the old id's place is forgotten (a new person).
+TEST_CASE("zones: a crossing while the track was lost counts when its id comes back", "[zones]") {
+    Run line;
+    line.walk(1, {8, 1}, {7, 1}, 5);              // right of the door line
+    for (int i = 0; i < 20; ++i) line.frame({});  // lost for 2 s, meanwhile walks through
+    line.walk(1, {5, 1}, {4.5, 1}, 5);            // found again on its left: in
+    CHECK(line.count("in") == 1);
+    CHECK(line.state.total[1].entries == 1);
+
+    Run room;  // into the room, lost inside, found again outside
+    room.walk(2, {-1, 1.5}, {1, 1.5}, 10);
+    REQUIRE(room.count("enter") == 1);
+    for (int i = 0; i < 20; ++i) room.frame({});
+    CHECK(room.count("exit", "lost") == 1);
+    CHECK(pz::occupancy(room.state, 0) == 0);
+    room.walk(2, {-1, 1.5}, {-2, 1.5}, 5);
+    CHECK(room.count("exit", "unseen") == 1);  // counted once, with its dwell
+    CHECK(room.state.total[0].exits == 1);
+    CHECK(room.state.total[0].visits == 1);
+    CHECK(room.state.total[0].dwell_sum_s > 2.0);
+
+    Run back;  // lost outside the room, found inside: an entry
+    back.walk(3, {-2, 1.5}, {-1, 1.5}, 5);
+    for (int i = 0; i < 10; ++i) back.frame({});
+    back.walk(3, {1, 1.5}, {2, 1.5}, 5);
+    CHECK(back.count("enter") == 1);
+    CHECK(pz::occupancy(back.state, 0) == 1);
+
+    Run same;  // lost inside and found inside: no count, the visit goes on
+    same.walk(4, {-1, 1.5}, {1, 1.5}, 10);
+    for (int i = 0; i < 10; ++i) same.frame({});
+    same.walk(4, {1.5, 1.5}, {2, 1.5}, 5);
+    CHECK(same.count("enter") == 1);
+    CHECK(same.count("enter", "born") == 1);
+    CHECK(pz::occupancy(same.state, 0) == 1);
+    CHECK(same.state.total[0].entries == 1);
+
+    Run late;  // found again after kRememberEndedS: a new person as far as zones go
+    late.walk(5, {8, 1}, {7, 1}, 5);
+    for (int i = 0; i < int(pz::kRememberEndedS * 10) + 10; ++i) late.frame({});
+    late.walk(5, {5, 1}, {4.5, 1}, 5);
+    CHECK(late.count("in") == 0);
+}
+
+// A track that ends while coasting, predicted across a line or out of a zone, left the view
+// there (a doorway the sensor does not see into): one crossing each, counted at its end; one
+// predicted back on its own side, or ending where it was last seen, counts nothing.
+TEST_CASE("zones: a track that ends coasting across a line or out of a zone has crossed",
+          "[zones]") {
+    Run r;
+    r.walk(1, {2, 1.5}, {3.5, 1.5}, 10);  // inside the room, left of the door line
+    for (double x = 3.6; x < 7.5; x += 0.1) r.frame({{1, x, 1.5, 1.0, false}});  // coasting
+    CHECK(r.count("exit") == 0);  // coasting moves nobody while it coasts
+    CHECK(r.count("out") == 0);
+    r.frame({});  // the hidden track ends beyond both
+    CHECK(r.count("exit", "coasted") == 1);
+    CHECK(r.count("out", "coasted") == 1);
+    CHECK(r.state.total[0].exits == 1);
+    CHECK(r.state.total[1].exits == 1);
+    CHECK(pz::occupancy(r.state, 0) == 0);
+    r.walk(1, {7, 1.5}, {7.5, 1.5}, 5);  // its id found again beyond the line: no second count
+    CHECK(r.state.total[1].exits == 1);
+    CHECK(r.state.total[1].entries == 0);
+
+    Run stay;  // coasting but predicted inside, then ended: lost, nothing counted
+    stay.walk(2, {2, 1.5}, {3, 1.5}, 10);
+    for (int i = 0; i < 5; ++i) stay.frame({{2, 3.1, 1.5, 1.0, false}});
+    stay.frame({});
+    CHECK(stay.count("exit", "lost") == 1);
+    CHECK(stay.state.total[0].exits == 0);
+    CHECK(stay.state.total[1].exits + stay.state.total[1].entries == 0);
+}
+
 TEST_CASE("zones: exclude zones hide tracks born there for good, others while inside", "[zones]") {
     Run r;
     CHECK(pz::reported(r.set, r.state, {{1, 10.5, 0.5, 1, true}}) == std::vector<bool>{false});

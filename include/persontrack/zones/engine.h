@@ -20,8 +20,11 @@ struct TrackPoint {
 };
 
 // enter/exit (count zones), in/out (lines). "how": crossed (the edge or line), born (first seen
-// inside), lost (the track ended inside). Only crossings count as entries and exits, so a track
-// lost and found again inside a zone does not count twice.
+// inside), lost (the track ended inside), unseen (an exit: the track ended inside and its id was
+// found again outside; the occupancy already dropped with "lost"), coasted (the track ended
+// while coasting, its predicted place across the line or out of the zone: the person left the
+// view there, e.g. through a doorway). Crossed, unseen and coasted count as entries and exits;
+// born and lost do not, so a track lost and found again inside a zone does not count twice.
 struct ZoneEvent {
     size_t zone = 0;  // index into ZoneSet::zones
     std::string event;
@@ -48,17 +51,31 @@ struct Visit {
     Point2 at;  // last place seen inside
 };
 
+// What an ended track was to a zone, kept kRememberEndedS: the tracker's re-identification
+// (pipeline.tracker.revive_s, 15 s) gives a person found again the lost track's id, and a
+// crossing made while unseen is then counted.
+struct EndedTrack {
+    double ended_s = 0;
+    int place = 0;  // count zones: +1 inside, -1 clearly outside, 0 neither
+    Visit visit;    // inside: the visit that was open
+    bool has_side = false;
+    LineSide side;  // lines: the side it was last clearly on
+};
+constexpr double kRememberEndedS = 20.0;
+
 struct ZoneTrackState {
-    std::map<int64_t, Visit> inside;    // count zones
-    std::set<int64_t> outside;          // count zones: tracks seen clearly outside
-    std::map<int64_t, LineSide> sides;  // lines
+    std::map<int64_t, Visit> inside;      // count zones
+    std::set<int64_t> outside;            // count zones: tracks seen clearly outside
+    std::map<int64_t, LineSide> sides;    // lines
+    std::map<int64_t, EndedTrack> ended;  // tracks no longer listed, for kRememberEndedS
 };
 
 struct ZoneState {
     std::vector<ZoneTrackState> per_zone;
     std::vector<ZoneCounts> interval, total;
-    std::set<int64_t> known;     // tracks of the last reported() call, to tell a birth
-    std::set<int64_t> excluded;  // born inside an exclude zone: never reported
+    std::set<int64_t> known;             // tracks of the last reported() call, to tell a birth
+    std::set<int64_t> excluded;          // born inside an exclude zone: never reported
+    std::map<int64_t, TrackPoint> last;  // every track of the last update(), to end them
 };
 
 ZoneState make_state(const ZoneSet& zones);
