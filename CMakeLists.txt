@@ -72,7 +72,7 @@ persontrack_layer(pt_io io pt_ouster PkgConfig::PCAP Boost::boost Threads::Threa
 persontrack_layer(pt_perception perception pt_ouster Eigen3::Eigen)
 # The range's square root vectorises only without errno (its argument is never negative).
 set_source_files_properties(src/perception/scan_points.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
-persontrack_layer(pt_sim sim pt_io pt_ouster yaml-cpp Eigen3::Eigen PNG::PNG nlohmann_json::nlohmann_json)
+persontrack_layer(pt_sim sim pt_io pt_ouster pt_zones yaml-cpp Eigen3::Eigen PNG::PNG nlohmann_json::nlohmann_json)
 persontrack_layer(pt_eval eval pt_perception pt_zones nlohmann_json::nlohmann_json)  # score.cpp assigns with perception/assignment.h
 persontrack_layer(pt_output output pt_perception Boost::boost nlohmann_json::nlohmann_json Threads::Threads
                   PkgConfig::MOSQUITTO)
@@ -85,6 +85,9 @@ target_sources(pt_output PRIVATE "${CMAKE_BINARY_DIR}/generated/live_page.cpp")
 # Zones, lines, counters and the site frame (docs/zones.md); below the daemon and eval.
 persontrack_layer(pt_zones zones pt_output pt_perception yaml-cpp nlohmann_json::nlohmann_json
                   SQLite::SQLite3)
+# Tracks of several daemons fused in the site frame (docs/fusion.md).
+persontrack_layer(pt_fusion fusion pt_zones pt_output nlohmann_json::nlohmann_json PkgConfig::MOSQUITTO
+                  Boost::boost Threads::Threads)
 persontrack_layer(pt_daemon daemon pt_zones pt_output pt_perception pt_io pt_ouster spdlog::spdlog yaml-cpp
                   PkgConfig::SYSTEMD Boost::boost Threads::Threads)
 
@@ -108,7 +111,7 @@ endif()
 # persontrack: the toolkit; one file per subcommand under src/apps/cli/.
 file(GLOB cli_srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/apps/cli/*.cpp")
 add_executable(persontrack src/apps/persontrack.cpp ${cli_srcs})
-target_link_libraries(persontrack PRIVATE pt_daemon pt_zones pt_sim pt_eval pt_output pt_perception
+target_link_libraries(persontrack PRIVATE pt_fusion pt_daemon pt_zones pt_sim pt_eval pt_output pt_perception
                       pt_pcl_baseline pt_io pt_ouster CLI11::CLI11 spdlog::spdlog benchmark::benchmark
                       Freetype::Freetype Fontconfig::Fontconfig)
 target_compile_definitions(persontrack PRIVATE PERSONTRACK_VERSION="${PROJECT_VERSION}")
@@ -172,7 +175,7 @@ if(PERSONTRACK_TESTS)
     endif()
     add_executable(test_${layer} tests/main.cpp ${srcs})
     target_include_directories(test_${layer} PRIVATE "${CMAKE_SOURCE_DIR}/tests")
-    target_link_libraries(test_${layer} PRIVATE Catch2::Catch2 pt_test_paths pt_daemon pt_zones
+    target_link_libraries(test_${layer} PRIVATE Catch2::Catch2 pt_test_paths pt_fusion pt_daemon pt_zones
                           pt_sim pt_eval pt_output pt_perception pt_pcl_baseline pt_io pt_ouster)
     add_dependencies(test_${layer} persontrack)
     if(TARGET persontrackd)

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     persontrack::cli::add_sensor_config(app, exit_code);
     persontrack::cli::add_scan_stats(app, exit_code);
     persontrack::cli::add_counts(app, exit_code);
+    persontrack::cli::add_fuse(app, exit_code);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -91,6 +91,11 @@ std::string metrics_json(const Metrics& m, int indent) {
     j["scored_track_frames"] = m.scored_track_frames;
     j["track_ids"] = m.track_ids;
     j["false_track_ids"] = m.false_track_ids;
+    j["duplicates"] = m.duplicates;
+    j["duplicate_track_ids"] = m.duplicate_track_ids;
+    j["person_minutes"] = r4(m.person_minutes());
+    j["id_switches_per_person_minute"] =
+        r4(m.person_minutes() > 0 ? double(m.id_switches) / m.person_minutes() : 0.0);
     j["fps"] = r4(m.fps);
     auto persons = nlohmann::ordered_json::array();
     for (const auto& p : m.persons) {
@@ -156,6 +161,12 @@ std::string metrics_text(const Metrics& m) {
                       (long long)(p.first_match_frame < 0 || p.first_visible_frame < 0
                                       ? -1
                                       : p.first_match_frame - p.first_visible_frame));
+        out += buf;
+    }
+    if (m.duplicates) {
+        std::snprintf(buf, sizeof buf,
+                      "duplicates  %lld track-frames on a person another track has (%lld ids)\n",
+                      (long long)m.duplicates, (long long)m.duplicate_track_ids);
         out += buf;
     }
     if (m.has_breakdown) out += breakdown_text(m.breakdown);

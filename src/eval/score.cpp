@@ -66,6 +66,7 @@ double Metrics::f1() const {
 double Metrics::mota() const {
     return 1.0 - double(fn + fp + id_switches) / double(std::max<int64_t>(gt_visible, 1));
 }
+double Metrics::person_minutes() const { return fps > 0 ? double(gt_visible) / fps / 60.0 : 0.0; }
 double Metrics::motp() const { return ratio(distance_sum, double(tp), 0.0); }
 double Metrics::frequency() const {
     return ratio(double(processed_frames), double(truth_frames), 0.0);
@@ -79,7 +80,7 @@ struct Carry {
     std::unordered_map<int, int64_t> last_track;  // person -> track id at its last match
     std::unordered_map<int64_t, int> prev_pair;   // track id -> person id, previous scored frame
     std::set<int> prev_visible_matched;           // persons matched while visible, previous frame
-    std::set<int64_t> all_tracks, person_tracks, mover_tracks;
+    std::set<int64_t> all_tracks, person_tracks, mover_tracks, duplicate_tracks;
     std::vector<double> latencies;
     int64_t scored_index = 0;
     const PersonFacts* facts = nullptr;  // with ScoreParams::breakdown
@@ -215,6 +216,12 @@ void score_misses(const Frame& f, const ScoreParams& p, Metrics& m, Carry& k, co
         if (f.pairs.count(t->id)) continue;
         ++m.fp;
         note("FP", 0, t->id, t->x, t->y);
+        for (size_t c = 0; c < ppl.size(); ++c)
+            if (f.track_of_person[c] >= 0 && bev(t->x, t->y, ppl[c].x, ppl[c].y) <= p.gate_m) {
+                ++m.duplicates;
+                k.duplicate_tracks.insert(t->id);
+                break;
+            }
         for (const auto& mv : f.gt.movers) {
             if (bev(t->x, t->y, mv.x, mv.y) <= p.gate_m) {
                 ++m.mover_false_frames;
@@ -259,6 +266,7 @@ void summarise(Carry& k, Metrics& m) {
     m.mover_false_tracks = static_cast<int64_t>(k.mover_tracks.size());
     for (int64_t id : k.all_tracks)
         if (!k.person_tracks.count(id)) ++m.false_track_ids;
+    m.duplicate_track_ids = int64_t(k.duplicate_tracks.size());
     for (auto& [id, ps] : k.persons) m.persons.push_back(ps);
     const std::vector<double>& lat = k.latencies;
     if (!lat.empty()) {

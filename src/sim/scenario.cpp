@@ -117,7 +117,7 @@ void parse_sensor(const Ctx& cx, const YAML::Node& n, SensorSpec& s) {
         {"metadata", "lidar_mode",    "profile",        "position",       "height",     "yaw",
          "pitch",    "roll",          "azimuth_window", "range_noise",    "min_range",  "max_range",
          "dropout",  "accel_noise_g", "gyro_noise_dps", "frame_id_start", "time_start", "init_id",
-         "prod_sn",  "motion",        "model"});
+         "prod_sn",  "motion",        "model",          "clock_offset"});
     if (n["motion"]) parse_motion(cx, n["motion"], s.motion);
     if (n["model"]) {
         std::string m;
@@ -147,6 +147,11 @@ void parse_sensor(const Ctx& cx, const YAML::Node& n, SensorSpec& s) {
     cx.opt(n, "accel_noise_g", s.accel_noise_g, "sensor.");
     cx.opt(n, "gyro_noise_dps", s.gyro_noise_dps, "sensor.");
     cx.opt(n, "time_start", s.time_start_s, "sensor.");
+    cx.opt(n, "clock_offset", s.clock_offset_s, "sensor.");
+    if (std::abs(s.clock_offset_s) > 1e6)
+        cx.fail(n["clock_offset"], "sensor.clock_offset", "at most 1e6 s either way");
+    if (n["clock_offset"] && s.time_start_s + s.clock_offset_s < 0)
+        cx.fail(n["clock_offset"], "sensor.clock_offset", "time_start + clock_offset must be >= 0");
     cx.opt(n, "prod_sn", s.prod_sn, "sensor.");
     if (n["frame_id_start"]) {
         const double v = cx.num(n["frame_id_start"], "sensor.frame_id_start");
@@ -167,6 +172,36 @@ void parse_sensor(const Ctx& cx, const YAML::Node& n, SensorSpec& s) {
     if (s.range_noise_m < 0) cx.fail(n["range_noise"], "sensor.range_noise", "must be >= 0");
     if (s.dropout < 0 || s.dropout >= 1) cx.fail(n["dropout"], "sensor.dropout", "0 <= p < 1");
     if (s.height <= 0) cx.fail(n["height"], "sensor.height", "must be > 0");
+}
+
+// `sensors:` several sensors of one site; sensors[0] is also `sensor`, so single-sensor code
+// (pictures, summaries) keeps working. One rate for all: the site truth has one line per frame.
+void parse_sensors(const Ctx& cx, const YAML::Node& root, Scenario& s) {
+    const YAML::Node& list = root["sensors"];
+    if (root["sensor"]) cx.fail(list, "sensors", "give either sensor or sensors, not both");
+    if (!list.IsSequence() || list.size() == 0 || list.size() > 64)
+        cx.fail(list, "sensors", "expected a list of 1..64 sensors");
+    for (const auto& n : list) {
+        SensorSpec spec;
+        parse_sensor(cx, n, spec);
+        if (spec.motion.any()) cx.fail(n["motion"], "sensors[].motion", "not with several sensors");
+        for (const auto& other : s.sensors)
+            if (other.prod_sn == spec.prod_sn)
+                cx.fail(n["prod_sn"], "sensors[].prod_sn", "'" + spec.prod_sn + "' used twice");
+        if (!s.sensors.empty() && spec.lidar_mode.substr(spec.lidar_mode.find('x')) !=
+                                      s.sensors[0].lidar_mode.substr(s.sensors[0].lidar_mode.find('x')))
+            cx.fail(n["lidar_mode"], "sensors[].lidar_mode", "all sensors need the same frame rate");
+        s.sensors.push_back(spec);
+    }
+    s.sensor = s.sensors[0];
+}
+
+void check_inside(const Ctx& cx, const YAML::Node& n, const Scenario& s, const SensorSpec& sensor,
+                  const std::string& field) {
+    const auto& pos = sensor.position;
+    if (pos[0] <= 0 || pos[1] <= 0 || pos[0] >= s.room.size[0] || pos[1] >= s.room.size[1] ||
+        sensor.height >= s.room.height)
+        cx.fail(n, field, "the sensor must be inside the room");
 }
 
 void parse_room(const Ctx& cx, const YAML::Node& n, RoomSpec& r) {
@@ -404,14 +439,15 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     s.base_dir = base_dir;
     s.materials = default_materials();
     cx.only(root, "",
-            {"name", "description", "duration", "sensor", "room", "materials", "objects", "props",
-             "persons", "movers"});
+            {"name", "description", "duration", "sensor", "sensors", "room", "materials",
+             "objects", "props", "persons", "movers"});
     cx.opt(root, "name", s.name, "");
     cx.opt(root, "description", s.description, "");
     cx.opt(root, "duration", s.duration, "");
     if (!(s.duration > 0 && s.duration <= 3600))
         cx.fail(root["duration"], "duration", "0 < seconds <= 3600");
     if (root["sensor"]) parse_sensor(cx, root["sensor"], s.sensor);
+    if (root["sensors"]) parse_sensors(cx, root, s);
     if (root["room"]) parse_room(cx, root["room"], s.room);
     if (root["materials"]) {
         if (!root["materials"].IsMap()) cx.fail(root["materials"], "materials", "expected a map");
@@ -458,10 +494,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
                 cx.fail(n["id"], "mover.id", "duplicate id");
     }
     if (s.materials.size() > 250) cx.fail(root["materials"], "materials", "at most 250");
-    const auto& pos = s.sensor.position;
-    if (pos[0] <= 0 || pos[1] <= 0 || pos[0] >= s.room.size[0] || pos[1] >= s.room.size[1] ||
-        s.sensor.height >= s.room.height)
-        cx.fail(root["sensor"], "sensor.position", "the sensor must be inside the room");
+    check_inside(cx, root["sensor"], s, s.sensor, "sensor.position");
+    for (size_t i = 0; i < s.sensors.size(); ++i)
+        check_inside(cx, root["sensors"][i], s, s.sensors[i],
+                     "sensors[" + std::to_string(i) + "].position");
     return s;
 }
 

@@ -145,7 +145,7 @@ void Simulator::State::setup() {
     h = info.pixels_per_column;
     frames = int(std::lround(sc.duration * info.frames_per_second));
     period_ns = 1000000000ull / uint64_t(info.frames_per_second);
-    start_ns = uint64_t(std::llround(sc.sensor.time_start_s * 1e9));
+    start_ns = uint64_t(std::llround((sc.sensor.time_start_s + sc.sensor.clock_offset_s) * 1e9));
     mount = ypr_frame(deg2rad(sc.sensor.yaw_deg), deg2rad(sc.sensor.pitch_deg),
                       deg2rad(sc.sensor.roll_deg));
     pose = mount;

@@ -28,7 +28,9 @@ void object(std::string& s, const ObjectTruth& o, bool person) {
     num(s, "height", o.height);
     num(s, "heading", o.heading);
     s += "\"pose\":\"" + o.pose + "\",\"points\":" + std::to_string(o.points) +
-         ",\"visible\":" + (o.visible ? "true" : "false") + "}";
+         ",\"visible\":" + (o.visible ? "true" : "false");
+    if (!o.site_keys.empty()) s += "," + o.site_keys;
+    s += "}";
 }
 
 void objects(std::string& s, const char* key, const std::vector<ObjectTruth>& list, bool person) {
@@ -48,6 +50,7 @@ std::string truth_line(const FrameTruth& t) {
     std::string s = "{\"frame_id\":" + std::to_string(t.frame_id) + ",\"sensor_time_ns\":\"" +
                     std::to_string(t.sensor_time_ns) + "\",\"index\":" + std::to_string(t.index) +
                     ",";
+    if (!t.site_keys.empty()) s += t.site_keys + ",";
     objects(s, "persons", t.persons, true);
     s += ",";
     objects(s, "movers", t.movers, false);

@@ -94,6 +94,7 @@ public:
     void pause() { child_->signal(SIGSTOP); }  // a broker that accepts nothing more
     void resume() { child_->signal(SIGCONT); }
     std::string log() const { return child_ ? child_->log() : ""; }
+    pid_t pid() const { return child_ ? child_->pid() : -1; }
     ~Broker() {
         if (child_) {
             child_->signal(SIGCONT);

@@ -77,6 +77,9 @@ struct Metrics {
     int64_t mover_false_tracks = 0;   // distinct track ids that sat on a mover
     int64_t track_ids = 0;            // distinct scored track ids
     int64_t false_track_ids = 0;      // distinct scored track ids never matched to a person
+    // FP track-frames within gate_m of a person another track matches (a person tracked twice,
+    // e.g. by two sensors not fused), and their distinct track ids.
+    int64_t duplicates = 0, duplicate_track_ids = 0;
     int64_t scored_track_frames = 0;  // scored tracks summed over frames
     double distance_sum = 0;          // of TP matches, metres
     double latency_median_ms = 0, latency_max_ms = 0;
@@ -92,6 +95,7 @@ struct Metrics {
     double recall() const;
     double f1() const;
     double mota() const;
+    double person_minutes() const;  // visible person-frames / fps / 60 (0 without fps)
     double motp() const;
     double frequency() const;
 };

@@ -58,6 +58,7 @@ struct SensorSpec {
     double accel_noise_g = 0.002, gyro_noise_dps = 0.05;
     int frame_id_start = 0;
     double time_start_s = 100.0;  // sensor clock at frame 0 (TIME_FROM_INTERNAL_OSC)
+    double clock_offset_s = 0;    // added to the sensor clock: sensors of one site disagree
     uint32_t init_id = 7340033;
     std::string prod_sn = "992101000280";
     SensorMotion motion;  // none by default: the sensor stays as mounted
@@ -159,7 +160,8 @@ struct Scenario {
     std::string source;    // file path it was read from ("" when parsed from text)
     std::string base_dir;  // for relative metadata paths
     double duration = 20;  // seconds
-    SensorSpec sensor;
+    SensorSpec sensor;                // the only sensor, or sensors[0]
+    std::vector<SensorSpec> sensors;  // `sensors:` (several, poses in the site = room frame)
     RoomSpec room;
     std::vector<Material> materials;  // built-ins plus the file's own
     std::vector<ObjectSpec> objects;

@@ -76,4 +76,18 @@ WriteResult write_simulation(Simulator& sim, const std::string& pcap_path,
                              const std::string& truth_path, const std::string& meta_path,
                              int frames = -1);
 
+// A scenario with `sensors:`: per sensor a capture, metadata (and sensor-frame truth when
+// truth_path is set) at sensor_file(path, serial); truth_path gets the site-frame truth
+// (tools/scenarios-multi/README.md). meta_path empty: PCAP.json with the serial inserted.
+struct SiteWriteResult {
+    int frames = 0;
+    std::vector<std::string> pcaps, metas;
+    std::vector<WriteResult> per_sensor;
+};
+SiteWriteResult write_site_simulation(const Scenario& scenario, uint64_t seed,
+                                      const std::string& pcap_path, const std::string& truth_path,
+                                      const std::string& meta_path, int frames = -1);
+// "dir/hall.truth.jsonl" -> "dir/hall.SERIAL.truth.jsonl" (the serial before the first dot).
+std::string sensor_file(const std::string& path, const std::string& serial);
+
 }  // namespace persontrack::sim

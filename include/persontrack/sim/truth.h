@@ -18,12 +18,14 @@ struct ObjectTruth {
     std::string pose;      // walk, stand, crouch, ... / moving, still, swinging
     int points = 0;        // lidar returns on the object in this frame
     bool visible = false;  // points >= kVisibleMinPoints
+    std::string site_keys;  // site truth only: raw `"key":value,...` written after "visible"
 };
 
 struct FrameTruth {
     uint16_t frame_id = 0;
     uint64_t sensor_time_ns = 0;
     int index = 0;  // frame number from the start of the simulation
+    std::string site_keys;  // site truth only: raw `"key":value,...` written after "index"
     std::vector<ObjectTruth> persons;
     std::vector<ObjectTruth> movers;
 };

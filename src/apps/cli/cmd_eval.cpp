@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "input_error.h"
 #include "persontrack/eval/metrics.h"
+#include "persontrack/eval/site_frames.h"
 #include "persontrack/eval/zone_score.h"
 #include "persontrack/exit_codes.h"
 #include "persontrack/zones/zones.h"
@@ -96,7 +97,12 @@ int run_eval(const EvalOptions& o) {
         p.record_events = !o.events.empty();
         p.breakdown = o.breakdown;
         const auto truth = eval::read_truth(o.truth);
-        const auto tracks = eval::read_tracks(o.tracks);
+        auto tracks = eval::read_tracks(o.tracks);
+        // A fused stream against a site truth: each line to the site frame of its inputs.
+        const eval::SiteIndex site = eval::read_site_index(o.truth);
+        if (!site.empty() && !eval::map_fused_frames(o.tracks, site, tracks))
+            warn("eval", o.truth + " is a site truth but " + o.tracks +
+                             " has no fused TRACKS lines (inputs): scored by frame_id");
         const eval::Metrics m = eval::score(truth, tracks, p);
         check_inputs(o, truth, tracks, m);
         if (!o.events.empty()) write_events(o.events, m);

@@ -59,6 +59,18 @@ int random_scenario(const SimOptions& o, sim::Scenario& sc) {
     return kExitOk;
 }
 
+// `sensors:`: one capture + metadata per sensor, named with its serial, and the site truth.
+int run_site_sim(const SimOptions& o, const sim::Scenario& sc) {
+    const auto r = sim::write_site_simulation(sc, o.seed, o.out, o.truth, o.meta, o.frames);
+    if (o.quiet) return kExitOk;
+    for (size_t i = 0; i < r.pcaps.size(); ++i)
+        std::cerr << "persontrack sim: " << r.pcaps[i] << " + " << r.metas[i] << ": "
+                  << r.per_sensor[i].frames << " frames, " << r.per_sensor[i].lidar_packets
+                  << " lidar + " << r.per_sensor[i].imu_packets << " IMU packets\n";
+    if (!o.truth.empty()) std::cerr << "persontrack sim: " << o.truth << ": site truth\n";
+    return kExitOk;
+}
+
 int run_sim(const SimOptions& o) {
     sim::Scenario sc;
     if (o.random.has_value() == !o.scenario.empty())
@@ -83,6 +95,7 @@ int run_sim(const SimOptions& o) {
         }
     }
     try {
+        if (!sc.sensors.empty()) return run_site_sim(o, sc);
         sim::Simulator simulator(std::move(sc), o.seed);
         const auto t0 = std::chrono::steady_clock::now();
         const auto r = sim::write_simulation(simulator, o.out, o.truth, o.meta, o.frames);

@@ -18,5 +18,6 @@ void add_sensor_replay(CLI::App& app, int& exit_code);
 void add_sensor_config(CLI::App& app, int& exit_code);
 void add_scan_stats(CLI::App& app, int& exit_code);
 void add_counts(CLI::App& app, int& exit_code);
+void add_fuse(CLI::App& app, int& exit_code);
 
 }  // namespace persontrack::cli
