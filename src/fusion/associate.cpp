@@ -11,8 +11,8 @@ namespace {
 
 struct Obs {
     SensorState* sensor = nullptr;
-    SensorTrack t;     // in the site frame, predicted to the cycle's time
-    int fused = -1;    // index into Fusion::tracks
+    SensorTrack t;   // in the site frame, predicted to the cycle's time
+    int fused = -1;  // index into Fusion::tracks
 };
 
 double dist(double ax, double ay, double bx, double by) { return std::hypot(ax - bx, ay - by); }
@@ -46,9 +46,9 @@ void keep_links(Fusion& f, std::vector<Obs>& obs, Claims& claims) {
         int idx = -1;
         for (size_t j = 0; j < f.tracks.size(); ++j)
             if (f.tracks[j].id == it->second) idx = int(j);
-        const bool ok = idx >= 0 && !claims[size_t(idx)].count(o.sensor) &&
-                        dist(o.t.x, o.t.y, f.tracks[size_t(idx)].x, f.tracks[size_t(idx)].y) <=
-                            f.p.keep_m;
+        const bool ok =
+            idx >= 0 && !claims[size_t(idx)].count(o.sensor) &&
+            dist(o.t.x, o.t.y, f.tracks[size_t(idx)].x, f.tracks[size_t(idx)].y) <= f.p.keep_m;
         if (!ok) {
             links.erase(it);
             continue;

@@ -40,8 +40,13 @@ std::vector<Timed> read_all(const std::vector<std::pair<std::string, std::string
         if (!f) throw std::runtime_error(files[i].second + ": cannot open for reading");
         const std::string key = "file:" + files[i].first;
         // A replay file has no VERSION: the serial given with it names the sensor.
-        all.push_back({-1e300, i, 0, {key, "", "{\"class\":\"VERSION\",\"sensor_sn\":\"" +
-                                                   files[i].first + "\",\"frame\":\"sensor\"}", 0}});
+        all.push_back({-1e300,
+                       i,
+                       0,
+                       {key, "",
+                        "{\"class\":\"VERSION\",\"sensor_sn\":\"" + files[i].first +
+                            "\",\"frame\":\"sensor\"}",
+                        0}});
         std::string text;
         size_t n = 0;
         double last = -1e300;

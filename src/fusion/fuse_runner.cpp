@@ -114,8 +114,8 @@ std::vector<std::string> FuseRunner::zones_cycle(FusedFrame& fr, uint64_t host_t
     fr.tracks = std::move(kept);
     const zones::FrameRef at{uint32_t(fr.cycle), host_time_ns, host_time_ns};
     std::vector<std::string> lines;
-    for (const auto& e : zones::update(out_->zone_set, out_->zone_state, host_time_ns * 1e-9,
-                                       kept_points))
+    for (const auto& e :
+         zones::update(out_->zone_set, out_->zone_state, host_time_ns * 1e-9, kept_points))
         lines.push_back(zones::zone_line(out_->zone_set, e, at));
     return lines;
 }
@@ -149,9 +149,9 @@ void FuseRunner::tick(double now_s) {
     if (start_s_ < 0) return;  // nothing received yet
     if (cycle_ready(f_, now_s)) emit(now_s);
     for (const auto& key : check_silence(f_, now_s))
-        write(output::error_line("sensor " + f_.sensors[key].serial + " (" + key +
-                                     ") silent: its tracks end",
-                                 host_ns(now_s)));
+        write(output::error_line(
+            "sensor " + f_.sensors[key].serial + " (" + key + ") silent: its tracks end",
+            host_ns(now_s)));
     if (now_s >= next_status_s_) {
         next_status_s_ = now_s + o_.status_interval_s;
         status(now_s);

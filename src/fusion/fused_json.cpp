@@ -65,7 +65,8 @@ std::string fused_tracks_line(const FusedFrame& fr, uint64_t host_time_ns, doubl
     j["latency_ms"] = r2(latency_ms);
     j["frame"] = "site";
     Json inputs = Json::array();
-    for (const auto& in : fr.inputs) inputs.push_back({{"sn", in.serial}, {"frame_id", in.frame_id}});
+    for (const auto& in : fr.inputs)
+        inputs.push_back({{"sn", in.serial}, {"frame_id", in.frame_id}});
     j["inputs"] = std::move(inputs);
     Json tracks = Json::array();
     for (const auto& t : fr.tracks) tracks.push_back(track_object(t));

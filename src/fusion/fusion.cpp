@@ -1,7 +1,7 @@
 // The fusion's sensors: their versions, frames on the host clock, silence and cycles.
-#include <cmath>
-
 #include "persontrack/fusion/fusion.h"
+
+#include <cmath>
 
 namespace persontrack::fusion {
 namespace {

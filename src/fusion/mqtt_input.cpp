@@ -3,7 +3,6 @@
 #include <mosquitto.h>
 
 #include <algorithm>
-
 #include <mutex>
 #include <stdexcept>
 
@@ -27,9 +26,8 @@ MqttInput::MqttInput(const MqttInputOptions& o, LineQueue& q) : o_(o), q_(q) {
         mosquitto_username_pw_set(m_, o_.username.c_str(), o_.password.c_str());
     mosquitto_reconnect_delay_set(m_, 0.5, 30, true);
     mosquitto_connect_callback_set(m_, &MqttInput::on_connect);
-    mosquitto_disconnect_callback_set(m_, [](mosquitto*, void* self, int) {
-        static_cast<MqttInput*>(self)->connected_ = false;
-    });
+    mosquitto_disconnect_callback_set(
+        m_, [](mosquitto*, void* self, int) { static_cast<MqttInput*>(self)->connected_ = false; });
     mosquitto_message_callback_set(m_, [](mosquitto* m, void* self, const mosquitto_message* msg) {
         on_message(m, self, msg);
     });

@@ -35,7 +35,7 @@ LineKind line_kind(const std::string& line) {
     if (line.rfind("{\"class\":\"VERSION\"", 0) == 0) return LineKind::Version;
     if (line.rfind("{\"class\":\"STATUS\"", 0) == 0)
         return line.find("\"state\":\"offline\"") != std::string::npos ? LineKind::Offline
-                                                                        : LineKind::Other;
+                                                                       : LineKind::Other;
     if (line.rfind("{\"class\":", 0) == 0) return LineKind::Other;
     return LineKind::Bad;
 }

@@ -188,9 +188,11 @@ void parse_sensors(const Ctx& cx, const YAML::Node& root, Scenario& s) {
         for (const auto& other : s.sensors)
             if (other.prod_sn == spec.prod_sn)
                 cx.fail(n["prod_sn"], "sensors[].prod_sn", "'" + spec.prod_sn + "' used twice");
-        if (!s.sensors.empty() && spec.lidar_mode.substr(spec.lidar_mode.find('x')) !=
-                                      s.sensors[0].lidar_mode.substr(s.sensors[0].lidar_mode.find('x')))
-            cx.fail(n["lidar_mode"], "sensors[].lidar_mode", "all sensors need the same frame rate");
+        if (!s.sensors.empty() &&
+            spec.lidar_mode.substr(spec.lidar_mode.find('x')) !=
+                s.sensors[0].lidar_mode.substr(s.sensors[0].lidar_mode.find('x')))
+            cx.fail(n["lidar_mode"], "sensors[].lidar_mode",
+                    "all sensors need the same frame rate");
         s.sensors.push_back(spec);
     }
     s.sensor = s.sensors[0];
@@ -439,8 +441,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     s.base_dir = base_dir;
     s.materials = default_materials();
     cx.only(root, "",
-            {"name", "description", "duration", "sensor", "sensors", "room", "materials",
-             "objects", "props", "persons", "movers"});
+            {"name", "description", "duration", "sensor", "sensors", "room", "materials", "objects",
+             "props", "persons", "movers"});
     cx.opt(root, "name", s.name, "");
     cx.opt(root, "description", s.description, "");
     cx.opt(root, "duration", s.duration, "");

@@ -43,7 +43,8 @@ SimOptions options_of(const Scenario& sc, size_t i, uint64_t seed) {
     const auto start = [](const SensorSpec& s) {
         return int64_t(std::llround((s.time_start_s + s.clock_offset_s) * 1e9));
     };
-    o.host_epoch_ns = uint64_t(int64_t(o.host_epoch_ns) + start(sc.sensors[0]) - start(sc.sensors[i]));
+    o.host_epoch_ns =
+        uint64_t(int64_t(o.host_epoch_ns) + start(sc.sensors[0]) - start(sc.sensors[i]));
     return o;
 }
 
@@ -74,7 +75,8 @@ FrameTruth site_truth(const std::vector<SensorRun>& runs, const Scenario& sc, in
             const ObjectTruth& q = runs[i].frame.truth.persons[k];
             if (q.points > runs[best].frame.truth.persons[k].points) best = i;
             points += std::string(i ? "," : "") + std::to_string(q.points);
-            if (q.visible) seen += std::string(seen.empty() ? "" : ",") + "\"" + runs[i].serial + "\"";
+            if (q.visible)
+                seen += std::string(seen.empty() ? "" : ",") + "\"" + runs[i].serial + "\"";
         }
         p = runs[best].frame.truth.persons[k];
         object_to_site(runs[best].pose, p);
@@ -132,8 +134,10 @@ SiteWriteResult write_site_simulation(const Scenario& sc, uint64_t seed,
                               : meta_path;
         res.metas.push_back(sensor_file(meta, r.serial));
         open_out(res.metas.back()) << metadata_json(r.sim->info());
-        write_site_config(sensor_file(std::filesystem::path(pcap_path).replace_extension(".site.yaml").string(), r.serial),
-                          res.metas.back(), sc.sensors[i]);
+        write_site_config(
+            sensor_file(std::filesystem::path(pcap_path).replace_extension(".site.yaml").string(),
+                        r.serial),
+            res.metas.back(), sc.sensors[i]);
         r.pcap = std::make_unique<io::PcapWriter>(res.pcaps.back(), 1500);
         if (!truth_path.empty()) r.truth = open_out(sensor_file(truth_path, r.serial));
         res.per_sensor.emplace_back();

@@ -46,7 +46,8 @@ persontrack::zones::SitePose pose_of(const fs::path& site_yaml) {
 }
 
 std::vector<Recorded> record(const fs::path& dir, int frames) {
-    const std::string yaml = std::string(PT_SOURCE_DIR) + "/tools/scenarios-multi/corridor-four.yaml";
+    const std::string yaml =
+        std::string(PT_SOURCE_DIR) + "/tools/scenarios-multi/corridor-four.yaml";
     if (pt_test::run_child({kBin, "sim", yaml, "--out", (dir / "c.pcap").string(), "--frames",
                             std::to_string(frames), "-q"},
                            (dir / "sim.log").string(), 1200) != 0)
@@ -71,10 +72,17 @@ std::vector<Recorded> record(const fs::path& dir, int frames) {
 std::vector<std::string> stream_of(const Recorded& r, int wing, std::string& version) {
     persontrack::zones::SitePose p = r.pose;
     p.x += 60.0 * wing;
-    version = json({{"class", "VERSION"}, {"release", "bench"}, {"sensor_sn", r.sn + "-" + std::to_string(wing)},
+    version = json({{"class", "VERSION"},
+                    {"release", "bench"},
+                    {"sensor_sn", r.sn + "-" + std::to_string(wing)},
                     {"frame", "site"},
-                    {"site", {{"x", p.x}, {"y", p.y}, {"z", p.z}, {"yaw_deg", p.yaw_deg},
-                              {"pitch_deg", 0}, {"roll_deg", 0}}}})
+                    {"site",
+                     {{"x", p.x},
+                      {"y", p.y},
+                      {"z", p.z},
+                      {"yaw_deg", p.yaw_deg},
+                      {"pitch_deg", 0},
+                      {"roll_deg", 0}}}})
                   .dump();
     std::vector<std::string> lines;
     for (json f : r.frames) {
@@ -137,9 +145,11 @@ void run(const std::vector<Recorded>& rec, int n, double seconds, const fs::path
         std::this_thread::sleep_until(t0 + std::chrono::milliseconds(100 * k));
         for (int i = 0; i < n; ++i) sinks[size_t(i)]->publish_line(streams[size_t(i)][k]);
     }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    const double fuse_cpu = cpu_s(fuse.pid()) - fuse_cpu0, broker_cpu = cpu_s(broker_pid) - broker_cpu0;
+    const double fuse_cpu = cpu_s(fuse.pid()) - fuse_cpu0,
+                 broker_cpu = cpu_s(broker_pid) - broker_cpu0;
     fuse.signal(SIGTERM);
     fuse.wait(5);
     size_t in_bytes = 0;
@@ -174,14 +184,16 @@ int main(int argc, char** argv) {
     std::vector<int> ns;
     for (int i = 2; i < argc; ++i) ns.push_back(std::stoi(argv[i]));
     if (ns.empty()) ns = {4, 16};
-    const fs::path dir = fs::temp_directory_path() / ("persontrack-bench-fusion-" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("persontrack-bench-fusion-" + std::to_string(::getpid()));
     fs::create_directories(dir);
     const auto rec = record(dir, int(seconds * 10) + 20);
     pt_test::Broker broker(dir);
     if (!broker.start()) return 1;
-    std::printf("| sensors | fused cycles/s | latency median ms | p90 ms | max ms | fused tracks/cycle | "
-                "fusion CPU | broker CPU | bytes/s per sensor in | publish ticks/s |\n"
-                "|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "| sensors | fused cycles/s | latency median ms | p90 ms | max ms | fused tracks/cycle | "
+        "fusion CPU | broker CPU | bytes/s per sensor in | publish ticks/s |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n");
     for (int n : ns) run(rec, n, seconds, dir, broker, broker.pid());
     return 0;
 }

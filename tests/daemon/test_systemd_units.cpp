@@ -1,4 +1,5 @@
-// The shipped systemd units (the daemon's and persontrack-fuse.service) pass `systemd-analyze verify` (with ExecStart pointing at the build).
+// The shipped systemd units (the daemon's and persontrack-fuse.service) pass `systemd-analyze
+// verify` (with ExecStart pointing at the build).
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <fstream>
@@ -20,7 +21,8 @@ TEST_CASE("systemd units verify clean", "[systemd]") {
         text << in.rdbuf();
         std::string unit = text.str();
         const bool fuse = std::string(name) == "persontrack-fuse.service";
-        const std::string from = fuse ? "/usr/local/bin/persontrack " : "/usr/local/bin/persontrackd";
+        const std::string from =
+            fuse ? "/usr/local/bin/persontrack " : "/usr/local/bin/persontrackd";
         const std::string to =
             fuse ? pt_test::persontrack_bin() + " " : pt_test::persontrackd_bin();
         for (size_t at = unit.find(from); at != std::string::npos; at = unit.find(from))

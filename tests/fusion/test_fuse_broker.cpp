@@ -48,10 +48,12 @@ const fs::path& site_capture() {
 
 std::vector<std::string> daemon_args(const SiteSensor& s, const std::vector<std::string>& extra) {
     const fs::path& d = site_capture();
-    std::vector<std::string> a = {
-        "--replay", (d / ("h." + s.sn + ".pcap")).string(), "--rate", "1",
-        "--set", "site.x=" + std::to_string(s.x), "--set", "site.y=" + std::to_string(s.y),
-        "--set", "site.z=1.3", "--set", "site.yaw_deg=" + std::to_string(s.yaw)};
+    std::vector<std::string> a = {"--replay", (d / ("h." + s.sn + ".pcap")).string(),
+                                  "--rate",   "1",
+                                  "--set",    "site.x=" + std::to_string(s.x),
+                                  "--set",    "site.y=" + std::to_string(s.y),
+                                  "--set",    "site.z=1.3",
+                                  "--set",    "site.yaw_deg=" + std::to_string(s.yaw)};
     a.insert(a.end(), extra.begin(), extra.end());
     return pt_test::loopback_daemon_args((d / ("h." + s.sn + ".json")).string(), a);
 }
@@ -111,16 +113,18 @@ std::vector<std::string> payloads(Subscriber& sub, const std::string& topic) {
 bool walker_handed_over(const std::vector<std::string>& lines) {
     for (const auto& c : fused_tracks(lines))
         for (const auto& t : c)
-            if (t.x > 12 && std::abs(t.y - 2.0) < 0.6 && t.sources == std::vector<std::string>{kB.sn})
+            if (t.x > 12 && std::abs(t.y - 2.0) < 0.6 &&
+                t.sources == std::vector<std::string>{kB.sn})
                 return true;
     return false;
 }
 
 }  // namespace
 
-TEST_CASE("fuse over MQTT: two daemons, one broker, one fused track per person, a killed sensor "
-          "reported",
-          "[fusion][mqtt]") {
+TEST_CASE(
+    "fuse over MQTT: two daemons, one broker, one fused track per person, a killed sensor "
+    "reported",
+    "[fusion][mqtt]") {
     // Proves on real processes: the fusion subscribes to the daemons' topics, publishes TRACKS
     // with "frame":"site"; each person is one fused track; the walker keeps one global id
     // from A's view through the overlap into B's; after SIGKILL of daemon A its will makes the
@@ -132,10 +136,10 @@ TEST_CASE("fuse over MQTT: two daemons, one broker, one fused track per person, 
     REQUIRE(broker.start());
     Subscriber sub(broker.port(), "pt/site/#");
     REQUIRE(sub.wait_subscribed(5));
-    pt_test::Child fuse({pt_test::persontrack_bin(), "fuse", "--mqtt", broker.url(), "--sensors",
-                         "pt/fuse/+", "--publish", "pt/site", "--out",
-                         (dir / "fused.jsonl").string()},
-                        (dir / "fuse.log").string());
+    pt_test::Child fuse(
+        {pt_test::persontrack_bin(), "fuse", "--mqtt", broker.url(), "--sensors", "pt/fuse/+",
+         "--publish", "pt/site", "--out", (dir / "fused.jsonl").string()},
+        (dir / "fuse.log").string());
     REQUIRE(fuse.started());
     auto mqtt_of = [&](const SiteSensor& s) {
         return std::vector<std::string>{"--set", "output.mqtt.url=" + broker.url(), "--set",
@@ -151,8 +155,7 @@ TEST_CASE("fuse over MQTT: two daemons, one broker, one fused track per person, 
         [&] {
             for (const auto& s : payloads(sub, "pt/site/status")) {
                 const json j = json::parse(s);
-                if (j.contains("sensors_gone") &&
-                    j["sensors_gone"] == json::array({kA.sn}))
+                if (j.contains("sensors_gone") && j["sensors_gone"] == json::array({kA.sn}))
                     return true;
             }
             return false;
@@ -175,14 +178,15 @@ TEST_CASE("fuse over TCP: the daemons' TCP streams fused the same way", "[fusion
     site_capture();
     pt_test::Child a(daemon_args(kA, {}), (dir / "a.log").string());
     pt_test::Child b(daemon_args(kB, {}), (dir / "b.log").string());
-    const int pa = pt_test::wait_ports(a, 20).tcp, pb = pt_test::wait_ports(b, 20).tcp;
+    const char* port_re = R"(track stream on tcp \S+ \(port (\d+)\))";  // a replay binds no UDP
+    const int pa = a.wait_log_int(port_re, 20), pb = b.wait_log_int(port_re, 20);
     REQUIRE(pa > 0);
     REQUIRE(pb > 0);
     const fs::path out = dir / "fused.jsonl";
-    pt_test::Child fuse({pt_test::persontrack_bin(), "fuse", "--tcp",
-                         "127.0.0.1:" + std::to_string(pa), "--tcp",
-                         "127.0.0.1:" + std::to_string(pb), "--out", out.string()},
-                        (dir / "fuse.log").string());
+    pt_test::Child fuse(
+        {pt_test::persontrack_bin(), "fuse", "--tcp", "127.0.0.1:" + std::to_string(pa), "--tcp",
+         "127.0.0.1:" + std::to_string(pb), "--out", out.string()},
+        (dir / "fuse.log").string());
     auto lines = [&] {
         std::vector<std::string> v;
         std::ifstream in(out);

@@ -58,7 +58,8 @@ std::vector<fu::FusedFrame> handover(fu::Fusion& f, bool stop_b_at_end) {
         on_tracks(f, "pt/A", frame_of(uint32_t(k), 100000000000ull + uint64_t(k) * 100000000ull, a),
                   t + 0.004);
         if (!(stop_b_at_end && k > 90))
-            on_tracks(f, "pt/B", frame_of(uint32_t(5000 + k), 7000000000ull + uint64_t(k) * 100000000ull, b),
+            on_tracks(f, "pt/B",
+                      frame_of(uint32_t(5000 + k), 7000000000ull + uint64_t(k) * 100000000ull, b),
                       t + 0.011);
         if (cycle_ready(f, t + 0.012)) out.push_back(fuse(f, t + 0.012));
     }
@@ -97,11 +98,13 @@ TEST_CASE("fusion: two people side by side seen by two sensors stay two tracks",
     on_version(f, "b", site_version("B"), 0);
     for (int k = 0; k < 60; ++k) {
         const double t = k * 0.1, x = 2 + 1.0 * t;
-        on_tracks(f, "a", frame_of(uint32_t(k), uint64_t(k) * 100000000ull,
-                                   {{1, x, 2.0, 1, 0}, {2, x + 0.02, 2.7, 1, 0}}),
+        on_tracks(f, "a",
+                  frame_of(uint32_t(k), uint64_t(k) * 100000000ull,
+                           {{1, x, 2.0, 1, 0}, {2, x + 0.02, 2.7, 1, 0}}),
                   t);
-        on_tracks(f, "b", frame_of(uint32_t(k), uint64_t(k) * 100000000ull,
-                                   {{11, x - 0.05, 2.05, 1, 0}, {12, x, 2.72, 1, 0}}),
+        on_tracks(f, "b",
+                  frame_of(uint32_t(k), uint64_t(k) * 100000000ull,
+                           {{11, x - 0.05, 2.05, 1, 0}, {12, x, 2.72, 1, 0}}),
                   t + 0.005);
         REQUIRE(cycle_ready(f, t + 0.006));
         const auto fr = fuse(f, t + 0.006);
@@ -133,7 +136,8 @@ TEST_CASE("fusion: a sensor that stops sending is reported, its tracks end, fusi
         const auto fr = fuse(f, t + 0.07);
         bool a_ok = false, b_seen = false;
         for (const auto* c : confirmed(fr)) {
-            a_ok = a_ok || (c->sources == std::vector<std::string>{"A"} && std::abs(c->x - 2) < 0.1);
+            a_ok =
+                a_ok || (c->sources == std::vector<std::string>{"A"} && std::abs(c->x - 2) < 0.1);
             b_seen = b_seen || std::abs(c->x - 9) < 0.5;
         }
         CHECK(a_ok);
@@ -158,11 +162,13 @@ TEST_CASE("fusion: sensor clocks far apart are aligned by the receive-time offse
     for (int k = 0; k < 40; ++k) {
         const double t = k * 0.1, x = 1 + 1.5 * t;
         const double late = k % 3 == 0 ? 0.0 : 0.04;  // jitter: some lines come at once
-        on_tracks(f, "a", frame_of(uint32_t(k), 100000000000ull + uint64_t(k) * 100000000ull,
-                                   {{1, x, 2, 1.5, 0}}),
+        on_tracks(f, "a",
+                  frame_of(uint32_t(k), 100000000000ull + uint64_t(k) * 100000000ull,
+                           {{1, x, 2, 1.5, 0}}),
                   t);
-        on_tracks(f, "b", frame_of(uint32_t(k), 7000000000000ull + uint64_t(k) * 100000000ull,
-                                   {{9, x, 2, 1.5, 0}}),
+        on_tracks(f, "b",
+                  frame_of(uint32_t(k), 7000000000000ull + uint64_t(k) * 100000000ull,
+                           {{9, x, 2, 1.5, 0}}),
                   t + late);
         const double now = t + late + 0.001;
         REQUIRE(cycle_ready(f, now));

@@ -73,10 +73,10 @@ struct Metrics {
     int64_t hidden_matches = 0;
     int64_t id_switches = 0;
     int64_t track_losses = 0;
-    int64_t mover_false_frames = 0;   // track-frames on a mover
-    int64_t mover_false_tracks = 0;   // distinct track ids that sat on a mover
-    int64_t track_ids = 0;            // distinct scored track ids
-    int64_t false_track_ids = 0;      // distinct scored track ids never matched to a person
+    int64_t mover_false_frames = 0;  // track-frames on a mover
+    int64_t mover_false_tracks = 0;  // distinct track ids that sat on a mover
+    int64_t track_ids = 0;           // distinct scored track ids
+    int64_t false_track_ids = 0;     // distinct scored track ids never matched to a person
     // FP track-frames within gate_m of a person another track matches (a person tracked twice,
     // e.g. by two sensors not fused), and their distinct track ids.
     int64_t duplicates = 0, duplicate_track_ids = 0;

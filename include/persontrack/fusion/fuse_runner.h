@@ -65,6 +65,7 @@ private:
 int run_fuse_live(FuseRunner& runner, LineQueue& q, const std::atomic<bool>& stop,
                   double duration_s);
 // Files: daemon or replay track files (SERIAL=PATH), merged in the order of their lines' `time`.
-int run_fuse_files(FuseRunner& runner, const std::vector<std::pair<std::string, std::string>>& files);
+int run_fuse_files(FuseRunner& runner,
+                   const std::vector<std::pair<std::string, std::string>>& files);
 
 }  // namespace persontrack::fusion

@@ -19,16 +19,16 @@
 namespace persontrack::fusion {
 
 struct FuseParams {
-    double gate_m = 1.0;        // a sensor's new track joins a fused track this close (m)
-    double gate_speed = 1.2;    // ... whose velocity differs by at most this (m/s)
-    double keep_m = 1.5;        // an existing link holds while its track stays this close
+    double gate_m = 1.0;          // a sensor's new track joins a fused track this close (m)
+    double gate_speed = 1.2;      // ... whose velocity differs by at most this (m/s)
+    double keep_m = 1.5;          // an existing link holds while its track stays this close
     double coast_gate_mps = 1.5;  // the join gate grows by this per second the fused track coasts
-    double coast_s = 2.0;       // a fused track no sensor sees is kept (coasting) this long
-    double silence_s = 1.0;     // a sensor with no TRACKS line for this long is gone
-    double max_age_s = 0.25;    // a sensor frame older than this is not used (2.5 frames)
-    double merge_m = 0.6;       // two fused tracks of disjoint sensors this close ...
-    int merge_cycles = 3;       // ... for this many cycles in a row are one person
-    double cycle_wait_s = 0.06;  // a cycle waits at most this for the slowest live sensor
+    double coast_s = 2.0;         // a fused track no sensor sees is kept (coasting) this long
+    double silence_s = 1.0;       // a sensor with no TRACKS line for this long is gone
+    double max_age_s = 0.25;      // a sensor frame older than this is not used (2.5 frames)
+    double merge_m = 0.6;         // two fused tracks of disjoint sensors this close ...
+    int merge_cycles = 3;         // ... for this many cycles in a row are one person
+    double cycle_wait_s = 0.06;   // a cycle waits at most this for the slowest live sensor
 };
 
 // A sensor as the fusion knows it, keyed by its stream (MQTT topic prefix or host:port).
@@ -36,12 +36,12 @@ struct SensorState {
     std::string key, serial;
     SensorVersion version;
     bool has_version = false, gone = false, offline_will = false;
-    double last_rx_s = -1;      // host time of its last TRACKS line
-    double offset_s = 0;        // host receive time - sensor time, the smallest seen (drifting)
+    double last_rx_s = -1;  // host time of its last TRACKS line
+    double offset_s = 0;    // host receive time - sensor time, the smallest seen (drifting)
     bool has_offset = false;
-    SensorFrame latest;         // in the site frame
-    double latest_time_s = 0;   // latest's sensor time on the host clock
-    bool fresh = false;         // a frame not yet used by a cycle
+    SensorFrame latest;        // in the site frame
+    double latest_time_s = 0;  // latest's sensor time on the host clock
+    bool fresh = false;        // a frame not yet used by a cycle
     uint64_t frames = 0, bad_lines = 0, no_pose_frames = 0;
     std::map<int64_t, int64_t> links;  // its track id -> fused id
 };
@@ -65,9 +65,9 @@ struct FusedInput {
 
 struct FusedFrame {
     uint64_t cycle = 0;
-    double time_s = 0;  // host time the cycle ran
-    std::vector<FusedTrack> tracks;   // confirmed and coasting
-    std::vector<FusedInput> inputs;   // the newest frame of each sensor used
+    double time_s = 0;               // host time the cycle ran
+    std::vector<FusedTrack> tracks;  // confirmed and coasting
+    std::vector<FusedInput> inputs;  // the newest frame of each sensor used
 };
 
 struct Fusion {

@@ -49,7 +49,7 @@ struct MqttInputOptions {
     std::string host = "127.0.0.1";
     int port = 1883;
     std::string filter = "persontrack/+";  // + .../tracks, .../version, .../status
-    std::string ignore_prefix;              // the fusion's own topics
+    std::string ignore_prefix;             // the fusion's own topics
     std::string client_id, username, password;
 };
 

@@ -157,9 +157,9 @@ struct MoverSpec {
 struct Scenario {
     std::string name;
     std::string description;
-    std::string source;    // file path it was read from ("" when parsed from text)
-    std::string base_dir;  // for relative metadata paths
-    double duration = 20;  // seconds
+    std::string source;               // file path it was read from ("" when parsed from text)
+    std::string base_dir;             // for relative metadata paths
+    double duration = 20;             // seconds
     SensorSpec sensor;                // the only sensor, or sensors[0]
     std::vector<SensorSpec> sensors;  // `sensors:` (several, poses in the site = room frame)
     RoomSpec room;

@@ -122,13 +122,15 @@ int run_live(const FuseCliOptions& o, fusion::FuseRunner& runner, bool mqtt) {
 int run_fuse(const FuseCliOptions& o) {
     try {
         if (!o.files.empty() && (!o.tcp.empty() || !o.mqtt.empty()))
-            throw CliError(Problem::BadArgument, "--file", "recorded files go without --tcp/--mqtt");
+            throw CliError(Problem::BadArgument, "--file",
+                           "recorded files go without --tcp/--mqtt");
         const bool mqtt = o.files.empty() && (!o.mqtt.empty() || o.tcp.empty());
         FuseCliOptions opt = o;
         if (mqtt && opt.mqtt.empty()) opt.mqtt = "mqtt://127.0.0.1:1883";
         output::MqttUrl url;
         if (mqtt && !output::parse_mqtt_url(opt.mqtt, url))
-            throw CliError(Problem::BadArgument, "--mqtt " + opt.mqtt, "expected mqtt://HOST[:PORT]");
+            throw CliError(Problem::BadArgument, "--mqtt " + opt.mqtt,
+                           "expected mqtt://HOST[:PORT]");
         const auto files = file_inputs(opt);
         std::unique_ptr<fusion::FuseRunner> made;
         try {
@@ -149,16 +151,21 @@ int run_fuse(const FuseCliOptions& o) {
 
 void add_params(CLI::App* cmd, fusion::FuseParams& p) {
     cmd->add_option("--gate", p.gate_m, "A sensor's new track joins a fused track this close, m")
-        ->default_val(p.gate_m)->check(CLI::PositiveNumber);
+        ->default_val(p.gate_m)
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--gate-speed", p.gate_speed, "... whose velocity differs by at most m/s")
-        ->default_val(p.gate_speed)->check(CLI::PositiveNumber);
+        ->default_val(p.gate_speed)
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--coast", p.coast_s, "A fused track no sensor sees is kept this long, s")
-        ->default_val(p.coast_s)->check(CLI::NonNegativeNumber);
+        ->default_val(p.coast_s)
+        ->check(CLI::NonNegativeNumber);
     cmd->add_option("--silence", p.silence_s, "A sensor silent this long is gone, s")
-        ->default_val(p.silence_s)->check(CLI::PositiveNumber);
+        ->default_val(p.silence_s)
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--cycle-wait", p.cycle_wait_s,
                     "A cycle waits at most this for the slowest live sensor, s")
-        ->default_val(p.cycle_wait_s)->check(CLI::PositiveNumber);
+        ->default_val(p.cycle_wait_s)
+        ->check(CLI::PositiveNumber);
 }
 
 }  // namespace
@@ -167,7 +174,8 @@ void add_fuse(CLI::App& app, int& exit_code) {
     auto o = std::make_shared<FuseCliOptions>();
     auto* cmd = app.add_subcommand(
         "fuse", "Fuse the TRACKS streams of several daemons into site tracks with global ids");
-    cmd->add_option("--mqtt", o->mqtt, "Broker of the daemons' topics (default, mqtt://127.0.0.1:1883)");
+    cmd->add_option("--mqtt", o->mqtt,
+                    "Broker of the daemons' topics (default, mqtt://127.0.0.1:1883)");
     cmd->add_option("--sensors", o->filter, "Topic filter of the daemons' prefixes")
         ->default_val(o->filter);
     cmd->add_option("--tcp", o->tcp, "A daemon's TCP stream HOST:PORT (repeat; instead of MQTT)");
@@ -176,19 +184,24 @@ void add_fuse(CLI::App& app, int& exit_code) {
     cmd->add_option("--pose", o->poses,
                     "SERIAL=X,Y,Z[,YAW[,PITCH,ROLL]]: the pose of a sensor whose stream is in its "
                     "sensor frame (repeat)");
-    cmd->add_option("--out", o->out, "The fused stream as JSON lines ('-': stdout, 'none': nowhere)")
+    cmd->add_option("--out", o->out,
+                    "The fused stream as JSON lines ('-': stdout, 'none': nowhere)")
         ->default_str("-");
-    cmd->add_option("--publish", o->publish, "With MQTT: publish the fused stream under this prefix")
+    cmd->add_option("--publish", o->publish,
+                    "With MQTT: publish the fused stream under this prefix")
         ->default_val(o->publish);
     cmd->add_flag("--no-publish", o->no_publish, "With MQTT: do not publish the fused stream");
     cmd->add_option("--username", o->username, "Broker user name");
     cmd->add_option("--password-file", o->password_file, "Broker password (first line)");
-    cmd->add_option("--client-id", o->client_id, "Broker client id stem")->default_val(o->client_id);
+    cmd->add_option("--client-id", o->client_id, "Broker client id stem")
+        ->default_val(o->client_id);
     cmd->add_option("--zones", o->zones, "Zones file: ZONE and COUNTS lines on the fused tracks");
     cmd->add_option("--counts-interval", o->counts_interval, "Seconds between COUNTS lines")
-        ->default_val(60)->check(CLI::PositiveNumber);
+        ->default_val(60)
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--duration", o->duration, "Stop after this many seconds (0: on SIGTERM)")
-        ->default_val(0)->check(CLI::NonNegativeNumber);
+        ->default_val(0)
+        ->check(CLI::NonNegativeNumber);
     add_params(cmd, o->params);
     cmd->callback([o, &exit_code] { exit_code = run_fuse(*o); });
 }
