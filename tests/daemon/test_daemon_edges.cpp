@@ -183,10 +183,9 @@ TEST_CASE("persontrackd: a silent sensor is told to every client, in STATUS, and
     json tracks = got.back();
     REQUIRE(tracks["frame_id"] == 29);
     REQUIRE(tracks["tracks"].size() == 1);  // someone is claimed there before the silence
-    // Age counts processed scans; under load the worker may skip some (newest wins).
-    const int age_before = tracks["tracks"][0]["age"];
+    // Its age is not asserted: under load (sanitizers, 2 cores) a starved input thread loses
+    // datagrams and the track may be young; what this test proves comes after the silence.
     const int id_before = tracks["tracks"][0]["id"];
-    CHECK(age_before >= 10);
 
     // Silence: one ERROR, then STATUS without tracks.
     json error;

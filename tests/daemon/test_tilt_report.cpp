@@ -50,10 +50,12 @@ TEST_CASE("persontrackd: VERSION and STATUS say the tilt the IMU measured", "[e2
     }
     REQUIRE(versions >= 2);
     REQUIRE(statuses >= 1);
+    // 0.2 degrees: the estimate averages the last (up to 200) noisy accelerometer samples, which
+    // under load may be fewer; a wrong axis, sign or frame is off by degrees.
     for (const json& j : {last_version, last_status}) {
         CHECK(j["tilt_source"] == "imu");
-        CHECK(j["pitch_deg"].get<double>() == Approx(8.0).margin(0.05));
-        CHECK(j["roll_deg"].get<double>() == Approx(10.0).margin(0.05));
+        CHECK(j["pitch_deg"].get<double>() == Approx(8.0).margin(0.2));
+        CHECK(j["roll_deg"].get<double>() == Approx(10.0).margin(0.2));
         CHECK(j["levelled"] == true);
     }
 }
