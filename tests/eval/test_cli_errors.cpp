@@ -281,6 +281,27 @@ TEST_CASE("out-of-range arguments are usage errors (64) before any input is read
     }
 }
 
+TEST_CASE("a negative count or duration is refused with the rule, not CLI11's 1.8e308 bound",
+          "[cli][errors]") {
+    // Proves the sign checks say "must be 0 or more" in a short line: CLI11 2.1's own
+    // NonNegativeNumber printed its upper bound as a 309-digit number.
+    const Inputs& in = inputs();
+    for (const std::string args :
+         {"bench " + in.pcap + " --frames -1", "replay " + in.pcap + " --frames -1",
+          std::string("sim x.yaml --frames -2"), std::string("eval --min-points -1")}) {
+        const Run r = run(args);
+        INFO(args << "\n" << r.err);
+        CHECK(r.rc == kExitUsage);
+        CHECK_THAT(r.err, Catch::Contains("must be 0 or more"));
+        CHECK(r.err.find("179769") == std::string::npos);
+        CHECK(r.err.size() < 200);
+    }
+    const Run gate = run("eval --gate 0");
+    INFO(gate.err);
+    CHECK(gate.rc == kExitUsage);
+    CHECK_THAT(gate.err, Catch::Contains("--gate: Value 0 must be more than 0"));
+}
+
 namespace {
 
 // A UDP socket on a free loopback port (IPv4 or IPv6) counting what arrives.

@@ -13,6 +13,7 @@
 #include "capture_input.h"
 #include "commands.h"
 #include "input_error.h"
+#include "number_checks.h"
 #include "persontrack/exit_codes.h"
 #include "persontrack/io/pcap_reader.h"
 #include "persontrack/io/pcap_scans.h"
@@ -261,8 +262,7 @@ void add_bench(CLI::App& app, int& exit_code) {
     cmd->add_option("--meta", c->meta, "Sensor metadata JSON (default: X.json beside X.pcap)");
     cmd->add_option("--preset", c->preset, "Pipeline preset: default or paper")
         ->default_str("default");
-    cmd->add_option("--frames", c->frames, "Only the first N frames")
-        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--frames", c->frames, "Only the first N frames")->check(kNonNegative);
     cmd->add_flag("--baseline", c->baseline, "Also time the PCL baseline on the same full scans");
     cmd->add_flag("--json", c->json, "Print one JSON object instead of the table");
     cmd->callback([c, &exit_code]() { exit_code = run_bench(*c); });

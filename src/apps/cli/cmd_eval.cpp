@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "input_error.h"
+#include "number_checks.h"
 #include "persontrack/eval/metrics.h"
 #include "persontrack/eval/site_frames.h"
 #include "persontrack/eval/zone_score.h"
@@ -138,11 +139,11 @@ void add_eval(CLI::App& app, int& exit_code) {
     cmd->add_flag("--json", o->json, "Print one JSON object instead of the text report");
     cmd->add_option("--gate", o->params.gate_m, "Match distance in the ground plane, metres")
         ->default_val(0.5)
-        ->check(CLI::PositiveNumber);
+        ->check(kPositive);
     cmd->add_option("--min-points", o->params.min_points,
                     "Returns a truth person needs to count as visible")
         ->default_val(20)
-        ->check(CLI::NonNegativeNumber);
+        ->check(kNonNegative);
     cmd->add_flag("--with-coasting", o->with_coasting,
                   "Also score coasting tracks (kept but not seen this scan) as detections");
     cmd->add_flag("--breakdown", o->breakdown,

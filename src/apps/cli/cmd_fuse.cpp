@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "input_error.h"
+#include "number_checks.h"
 #include "persontrack/exit_codes.h"
 #include "persontrack/fusion/fuse_runner.h"
 #include "persontrack/zones/zones.h"
@@ -152,20 +153,20 @@ int run_fuse(const FuseCliOptions& o) {
 void add_params(CLI::App* cmd, fusion::FuseParams& p) {
     cmd->add_option("--gate", p.gate_m, "A sensor's new track joins a fused track this close, m")
         ->default_val(p.gate_m)
-        ->check(CLI::PositiveNumber);
+        ->check(kPositive);
     cmd->add_option("--gate-speed", p.gate_speed, "... whose velocity differs by at most m/s")
         ->default_val(p.gate_speed)
-        ->check(CLI::PositiveNumber);
+        ->check(kPositive);
     cmd->add_option("--coast", p.coast_s, "A fused track no sensor sees is kept this long, s")
         ->default_val(p.coast_s)
-        ->check(CLI::NonNegativeNumber);
+        ->check(kNonNegative);
     cmd->add_option("--silence", p.silence_s, "A sensor silent this long is gone, s")
         ->default_val(p.silence_s)
-        ->check(CLI::PositiveNumber);
+        ->check(kPositive);
     cmd->add_option("--cycle-wait", p.cycle_wait_s,
                     "A cycle waits at most this for the slowest live sensor, s")
         ->default_val(p.cycle_wait_s)
-        ->check(CLI::PositiveNumber);
+        ->check(kPositive);
 }
 
 }  // namespace
@@ -198,10 +199,10 @@ void add_fuse(CLI::App& app, int& exit_code) {
     cmd->add_option("--zones", o->zones, "Zones file: ZONE and COUNTS lines on the fused tracks");
     cmd->add_option("--counts-interval", o->counts_interval, "Seconds between COUNTS lines")
         ->default_val(60)
-        ->check(CLI::PositiveNumber);
+        ->check(kPositive);
     cmd->add_option("--duration", o->duration, "Stop after this many seconds (0: on SIGTERM)")
         ->default_val(0)
-        ->check(CLI::NonNegativeNumber);
+        ->check(kNonNegative);
     add_params(cmd, o->params);
     cmd->callback([o, &exit_code] { exit_code = run_fuse(*o); });
 }

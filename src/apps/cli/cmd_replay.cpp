@@ -8,6 +8,7 @@
 #include "capture_input.h"
 #include "commands.h"
 #include "input_error.h"
+#include "number_checks.h"
 #include "persontrack/daemon/config.h"
 #include "persontrack/daemon/offline_replay.h"
 #include "persontrack/exit_codes.h"
@@ -182,7 +183,7 @@ void add_replay(CLI::App& app, int& exit_code) {
                   "With --rate: skip frames as in real time, without waiting");
     cmd->add_flag("--zero-latency", c->zero_latency,
                   "Write latency_ms 0 so repeated runs are byte-identical");
-    cmd->add_option("--frames", c->frames, "Stop after N scans")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--frames", c->frames, "Stop after N scans")->check(kNonNegative);
     cmd->add_option("--lidar-port", c->lidar_port, "Lidar UDP port (default: the metadata's)")
         ->check(CLI::Range(1, 65535));
     cmd->add_option("--objects", c->objects,

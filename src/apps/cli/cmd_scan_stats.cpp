@@ -9,6 +9,7 @@
 #include "capture_input.h"
 #include "commands.h"
 #include "input_error.h"
+#include "number_checks.h"
 #include "persontrack/eval/scan_stats.h"
 #include "persontrack/exit_codes.h"
 #include "persontrack/io/pcap_scans.h"
@@ -121,7 +122,7 @@ void add_scan_stats(CLI::App& app, int& exit_code) {
         ->required();
     sub->add_option("--meta", o->meta, "Sensor metadata JSON (default: the .json beside the pcap)");
     sub->add_option("--frames", o->frames, "Measure only the first N scans (default: all)")
-        ->check(CLI::PositiveNumber);
+        ->check(kPositive);
     sub->add_option("--format", o->format, "table or json")
         ->transform(CLI::CheckedTransformer(
             std::map<std::string, StatsFormat>{{"table", StatsFormat::Table},

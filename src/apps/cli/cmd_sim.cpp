@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "input_error.h"
+#include "number_checks.h"
 #include "persontrack/exit_codes.h"
 #include "persontrack/io/pcap_reader.h"
 #include "persontrack/sim/random_scenario.h"
@@ -125,7 +126,7 @@ void add_sim(CLI::App& app, int& exit_code) {
     cmd->add_option("--random", o->random,
                     "Generate a random scenario from this seed instead (place, sensor, mount, "
                     "persons, movers; same seed = same scenario)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(kNonNegative);
     cmd->add_option("--write-scenario", o->write_scenario,
                     "With --random: write the generated scenario here as YAML (editable, "
                     "simulates like any scenario file)");
@@ -135,8 +136,7 @@ void add_sim(CLI::App& app, int& exit_code) {
     cmd->add_option("--out", o->out, "Output capture (pcap)");
     cmd->add_option("--truth", o->truth, "Per-frame truth, JSON lines");
     cmd->add_option("--meta-out", o->meta, "Sensor metadata JSON of the simulated sensor");
-    cmd->add_option("--frames", o->frames, "Simulate only the first N frames")
-        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--frames", o->frames, "Simulate only the first N frames")->check(kNonNegative);
     cmd->add_option("--seed", o->seed, "Noise seed; same file + seed = same bytes")->default_val(1);
     cmd->add_flag("-q,--quiet", o->quiet, "No summary line on stderr");
     cmd->callback([o, &exit_code] { exit_code = run_sim(*o); });
