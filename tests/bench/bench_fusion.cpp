@@ -131,6 +131,7 @@ void run(const std::vector<Recorded>& rec, int n, double seconds, const fs::path
         std::string version;
         streams.push_back(stream_of(rec[size_t(i % 4)], i / 4, version));
         persontrack::output::MqttSinkOptions o;
+        o.broker.host = "127.0.0.1";  // loopback only; an empty host never connects
         o.broker.port = broker.port();
         o.client_id = "bench-sensor-" + std::to_string(i);
         o.topic_prefix = "bench/s" + std::to_string(i);
