@@ -54,7 +54,7 @@ void BackgroundModel::add(const ScanPoints& scan, const ScanGeometry& geom, cons
         seeds_.push_back(v.seed);
         ++live_;
     }
-    if (slots_.size() != n) slots_.assign(n, Slot{});
+    if (slots_.size() != n) slots_.assign(n, RangeSlot{});
     floor_cover_ = bp.floor_cover_m;
     const float rho = bp.radius_factor * vp.radius;
     for (size_t i = voxels_.size() - which.size(); i < voxels_.size(); ++i)
@@ -64,84 +64,22 @@ void BackgroundModel::add(const ScanPoints& scan, const ScanGeometry& geom, cons
     streak_.resize(voxels_.size(), 0);
 }
 
-void BackgroundModel::add_interval(Slot& s, float lo, float hi) {
-    for (int k = 0; k < 2; ++k) {
-        if (s.lo[k] > s.hi[k]) {  // free slot
-            s.lo[k] = lo;
-            s.hi[k] = hi;
-            return;
-        }
-        if (lo <= s.hi[k] && hi >= s.lo[k]) {  // overlaps: union
-            s.lo[k] = std::min(s.lo[k], lo);
-            s.hi[k] = std::max(s.hi[k], hi);
-            return;
-        }
-    }
-    // Both slots hold other intervals: widen the nearer one (errs towards "static").
-    const float d0 = std::min(std::fabs(lo - s.hi[0]), std::fabs(s.lo[0] - hi));
-    const float d1 = std::min(std::fabs(lo - s.hi[1]), std::fabs(s.lo[1] - hi));
-    const int k = d0 <= d1 ? 0 : 1;
-    s.lo[k] = std::min(s.lo[k], lo);
-    s.hi[k] = std::max(s.hi[k], hi);
-    // Keep slot intervals disjoint so later unions stay simple.
-    if (s.lo[0] <= s.hi[1] && s.hi[0] >= s.lo[1]) {
-        s.lo[0] = std::min(s.lo[0], s.lo[1]);
-        s.hi[0] = std::max(s.hi[0], s.hi[1]);
-        s.lo[1] = 1;
-        s.hi[1] = 0;
-    }
-}
-
-namespace {
-
-// [lo, hi] along a ray of vertical component dz cut to where it lies within `band` of height cz.
-bool clip_to_slab(float dz, float cz, float band, float& lo, float& hi) {
-    if (std::fabs(dz) < 1e-6f) return std::fabs(cz) <= band;
-    float a = (cz - band) / dz, b = (cz + band) / dz;
-    if (a > b) std::swap(a, b);
-    lo = std::max(lo, a);
-    hi = std::min(hi, b);
-    return lo <= hi;
-}
-
-}  // namespace
-
 void BackgroundModel::cover(const ScanGeometry& geom, size_t i, float rho,
                             const std::vector<uint8_t>* mark) {
     const BackgroundVoxel& b = voxels_[i];
-    const float rho2 = rho * rho;
-    const float dist = b.centre.norm();
-    const float half = cone_half_angle(rho, dist);
-    const float el = geom.elevation_of(b.centre);
-    int r0, r1;
-    geom.rows_within(el, half, r0, r1);
-    const int col = seeds_[i] % geom.w;
-    const int hc = geom.col_half_window(half, el);
-    const bool all_cols = 2 * hc + 1 >= geom.w;
     const bool slab = b.ground && geom.levelled && floor_cover_ > 0;
-    const float band = std::max(floor_cover_, rho);  // never less than the sphere (real floors)
-    for (int r = r0; r <= r1; ++r) {
-        for (int dc = all_cols ? 0 : -hc; dc <= (all_cols ? geom.w - 1 : hc); ++dc) {
-            int c = all_cols ? dc : col + dc;
-            c += c < 0 ? geom.w : (c >= geom.w ? -geom.w : 0);
-            const size_t p = size_t(r) * geom.w + c;
-            if (mark && !(*mark)[p]) continue;
-            const Eigen::Vector3f d(dir_x_[p], dir_y_[p], dir_z_[p]);
-            const float t = d.dot(b.centre);
-            const float perp2 = b.centre.squaredNorm() - t * t;
-            if (perp2 > rho2) continue;
-            const float hw = std::sqrt(rho2 - perp2);
-            float lo = t - hw, hi = t + hw;
-            if (slab && !clip_to_slab(d.z(), b.centre.z(), band, lo, hi)) continue;
-            add_interval(slots_[p], lo, hi);
-        }
-    }
+    CoverVoxel v;
+    v.centre = b.centre;
+    v.seed = seeds_[i];
+    v.slab_band = slab ? std::max(floor_cover_, rho) : 0.f;  // never less than the sphere
+    cover_voxel(geom, {dir_x_.data(), dir_y_.data(), dir_z_.data()}, v, rho,
+                mark ? mark->data() : nullptr, slots_.data());
 }
 
 void BackgroundModel::rebuild(const ScanGeometry& geom, const BackgroundParams& bp,
                               const VoxelParams& vp) {
     floor_cover_ = bp.floor_cover_m;
-    slots_.assign(size_t(geom.w) * geom.h, Slot{});
+    slots_.assign(size_t(geom.w) * geom.h, RangeSlot{});
     if (owner_.empty()) return;
     const float rho = bp.radius_factor * vp.radius;
     for (size_t i = 0; i < voxels_.size(); ++i)
@@ -169,7 +107,7 @@ void BackgroundModel::rebuild_around(const ScanGeometry& geom, const std::vector
                 const size_t p = size_t(r) * geom.w + c;
                 if (!mark[p]) {
                     mark[p] = 1;
-                    slots_[p] = Slot{};
+                    slots_[p] = RangeSlot{};
                 }
             }
     }

@@ -7,6 +7,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "persontrack/perception/background_cover.h"
 #include "persontrack/perception/frame_result.h"
 #include "persontrack/perception/params.h"
 #include "persontrack/perception/scan_geometry.h"
@@ -38,7 +39,7 @@ public:
     void rebuild(const ScanGeometry& geom, const BackgroundParams& bp, const VoxelParams& vp);
     // True if a return at `range` on pixel p lies within 2r of some background voxel (Alg. 2).
     bool is_background(int p, float range) const {
-        const Slot& s = slots_[size_t(p)];
+        const RangeSlot& s = slots_[size_t(p)];
         return (range >= s.lo[0] && range <= s.hi[0]) || (range >= s.lo[1] && range <= s.hi[1]);
     }
     // Range of the background surface seen on pixel p at creation, 0 if none.
@@ -52,17 +53,13 @@ public:
     const std::vector<BackgroundVoxel>& voxels() const { return voxels_; }
 
 private:
-    struct Slot {
-        float lo[2] = {1, 1}, hi[2] = {0, 0};  // empty intervals
-    };
-    void add_interval(Slot& s, float lo, float hi);
     // Adds voxel i's intervals to the pixels of its window (only to marked ones if mark given).
     void cover(const ScanGeometry& geom, size_t i, float rho, const std::vector<uint8_t>* mark);
     // Recomputes the pixels around the given (retired) voxels from the live voxels near them.
     void rebuild_around(const ScanGeometry& geom, const std::vector<size_t>& changed, float rho);
 
     std::vector<BackgroundVoxel> voxels_;
-    std::vector<Slot> slots_;
+    std::vector<RangeSlot> slots_;
     std::vector<int32_t> owner_;            // per pixel: background voxel whose member it was, -1
     std::vector<float> owner_range_;        // per pixel: its range then
     std::vector<uint16_t> through_, seen_;  // per voxel counts in the current scan

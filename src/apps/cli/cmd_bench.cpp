@@ -124,14 +124,16 @@ int feed_pcap(const BenchCliOptions& c, float& period, const ScanSink& each) {
 struct BenchStats {
     Series decode, voxelize, background, segmentation, classification, tracking, total, base;
     double creation_ms = 0, calibration_ms = 0, wall_ms = 0;
+    perception::StageTimings creation;  // the first scan's stages, which creation_ms includes
     int frames = 0, w = 0, h = 0;
 
     void add(const perception::FrameResult& r, double decode_ms) {
         ++frames;
         wall_ms += decode_ms + r.timings.total;
-        if (frames == 1)
+        if (frames == 1) {
             creation_ms = r.timings.background_build;
-        else if (r.timings.background_build > 0)
+            creation = r.timings;
+        } else if (r.timings.background_build > 0)
             calibration_ms += r.timings.background_build;
         else if (r.background_ready) {
             decode.v.push_back(decode_ms);
@@ -189,6 +191,12 @@ std::vector<Row> stage_rows(const BenchStats& b) {
             {"tracking", &b.tracking}};
 }
 
+// The part of the first scan's creation spent building the model from the classified voxels.
+double creation_model_ms(const BenchStats& b) {
+    return b.creation_ms - b.creation.voxelize - b.creation.segmentation -
+           b.creation.classification;
+}
+
 void print_json(const BenchCliOptions& c, const BenchStats& b) {
     nlohmann::json j;
     j["input"] = c.input;
@@ -200,6 +208,10 @@ void print_json(const BenchCliOptions& c, const BenchStats& b) {
     j["median_ms"] = b.total.median();
     j["p99_ms"] = b.total.p99();
     j["background_ms"] = b.creation_ms;
+    j["creation_stages_ms"] = {{"voxelize", b.creation.voxelize},
+                               {"segmentation", b.creation.segmentation},
+                               {"classification", b.creation.classification},
+                               {"model", creation_model_ms(b)}};
     j["calibration_ms"] = b.calibration_ms;
     j["fps"] = b.fps();
     for (const auto& r : stage_rows(b))
@@ -221,6 +233,10 @@ void print_table(const BenchCliOptions& c, const BenchStats& b) {
     std::printf("  %-16s %10.3f %10.3f\n", "pipeline", b.total.median(), b.total.p99());
     std::printf("  background creation %.2f ms (first scan), calibration %.2f ms\n", b.creation_ms,
                 b.calibration_ms);
+    std::printf(
+        "    of which voxelize %.2f, segmentation %.2f, classification %.2f, model %.2f ms\n",
+        b.creation.voxelize, b.creation.segmentation, b.creation.classification,
+        creation_model_ms(b));
     std::printf("  %.1f frames/s over the whole input (decode + pipeline)\n", b.fps());
     if (c.baseline)
         std::printf(
