@@ -2,6 +2,7 @@
 #include <boost/asio/ip/address.hpp>
 
 #include "config_keys.h"
+#include "persontrack/ouster/packet_format.h"
 
 namespace persontrack::daemon::detail {
 namespace {
@@ -23,6 +24,13 @@ Setter optional_choice(StringField get, std::vector<std::string> choices) {
         p.fail("unknown value '" + v + "' (expected one of " + all +
                ", or \"\" to keep the sensor's)");
     };
+}
+
+// Every lidar profile the decoder reads, by the names of its table (kProfiles).
+std::vector<std::string> lidar_profile_names() {
+    std::vector<std::string> out;
+    for (const ouster::ProfileSpec& spec : ouster::kProfiles) out.emplace_back(spec.name);
+    return out;
 }
 
 Setter udp_dest_key() {
@@ -52,9 +60,7 @@ std::vector<Key> sensor_configure_keys() {
         {"sensor.timestamp_mode",
          optional_choice(
              ts, {"TIME_FROM_INTERNAL_OSC", "TIME_FROM_SYNC_PULSE_IN", "TIME_FROM_PTP_1588"})},
-        {"sensor.udp_profile_lidar",
-         optional_choice(profile, {"LEGACY", "RNG19_RFL8_SIG16_NIR16", "RNG15_RFL8_NIR8",
-                                   "RNG19_RFL8_SIG16_NIR16_DUAL"})},
+        {"sensor.udp_profile_lidar", optional_choice(profile, lidar_profile_names())},
         {"sensor.reinit_timeout_s",
          real_key([](DaemonConfig& c) -> double& { return c.sensor.reinit_timeout_s; }, 1.0,
                   600.0)},

@@ -14,8 +14,10 @@
 #include "daemon/line_client.h"
 #include "daemon/loopback_daemon.h"
 #include "daemon/process.h"
+#include "persontrack/daemon/config.h"
 #include "persontrack/daemon/sensor_configure.h"
 #include "persontrack/exit_codes.h"
+#include "persontrack/ouster/packet_format.h"
 #include "support/paths.h"
 
 using json = nlohmann::json;
@@ -138,6 +140,33 @@ TEST_CASE("sensor config keys: only what differs, in the sensor's own names", "[
     s.udp_profile_lidar = "RNG15_RFL8_NIR8";  // asked for: sent, and the sensor judges it
     CHECK(persontrack::daemon::wanted_sensor_config(s, a, fw21)["udp_profile_lidar"] ==
           "RNG15_RFL8_NIR8");
+}
+
+TEST_CASE("sensor.udp_profile_lidar takes every lidar profile the decoder reads",
+          "[sensor-config][config]") {
+    // Proves the key's choices are the decoder's table (kProfiles): each of its names loads and
+    // is what the daemon would POST, a name outside it is refused with the list, naming the
+    // zone-monitor and FuSa profiles of FW 3.x too.
+    for (const persontrack::ouster::ProfileSpec& spec : persontrack::ouster::kProfiles) {
+        INFO(spec.name);
+        const auto c = persontrack::daemon::parse_config("", "t.yaml",
+                                                         {{"sensor.udp_profile_lidar", spec.name}});
+        REQUIRE(c.sensor.udp_profile_lidar == spec.name);
+        const json current{{"udp_profile_lidar", "LEGACY"}, {"udp_dest", "127.0.0.1"}};
+        const json w = persontrack::daemon::wanted_sensor_config(
+            c.sensor, persontrack::daemon::parse_sensor_address("127.0.0.1"), current);
+        CHECK(w.value("udp_profile_lidar", "LEGACY") == spec.name);
+    }
+    std::string error;
+    try {
+        persontrack::daemon::parse_config("", "t.yaml", {{"sensor.udp_profile_lidar", "RNG99"}});
+    } catch (const persontrack::daemon::ConfigError& e) {
+        error = e.what();
+    }
+    CHECK(error.find("sensor.udp_profile_lidar: unknown value 'RNG99'") != std::string::npos);
+    for (const char* name : {"FUSA_RNG15_RFL8_NIR8_DUAL", "RNG19_RFL8_SIG16_NIR16_ZONE16",
+                             "RNG19_RFL8_SIG16_NIR16_RGB16_DUAL"})
+        CHECK(error.find(name) != std::string::npos);
 }
 
 TEST_CASE("config/persontrack.yaml documents the sensor.configure keys with their defaults",
