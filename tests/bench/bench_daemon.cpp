@@ -1,9 +1,10 @@
 // The whole daemon path at the sensor's real rate: a simulated capture's packets sent over
 // loopback UDP with their capture pacing into an in-process Daemon (same threads as
 // persontrackd), its TRACKS lines read over TCP. Per frame: last packet of the frame sent ->
-// its TRACKS line received (median, p99, max); CPU of each daemon thread over the run; drops.
+// its TRACKS line received (median, p99, max); CPU of each daemon thread over the run; the
+// daemon's resident memory; drops.
 //
-//   build/bench_daemon                                   # 1024x20 and 2048x10, 10 s each
+//   build/bench_daemon                 # 32 and 128 beams at 1024x20 and 2048x10, 10 s each
 //   PT_BENCH_SECONDS=30 build/bench_daemon --benchmark_filter=1024x20
 //
 // The benchmark's "Time" column is the median latency; the counters carry the rest.
@@ -60,16 +61,28 @@ double seconds_wanted() {
     return e && std::atof(e) > 0 ? std::atof(e) : 10.0;
 }
 
+// The scenario, its sensor replaced by a built-in model ("" keeps the scenario's own).
+sim::Scenario load_with_sensor(const std::string& scenario, const std::string& model) {
+    const std::string path = std::string(PT_SOURCE_DIR) + "/tools/scenarios/" + scenario + ".yaml";
+    if (model.empty()) return sim::load_scenario(path);
+    std::ifstream in(path);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string key = "\nsensor:\n";
+    const auto at = text.find(key);
+    if (at != std::string::npos)
+        text.insert(at + key.size(), "  metadata: builtin:" + model + "\n");
+    return sim::parse_scenario(text, path, std::string(PT_SOURCE_DIR) + "/tools/scenarios");
+}
+
 // Simulates the scenario's first frames into memory (packets with capture times) + metadata file.
-Capture simulate(const std::string& scenario, double seconds) {
-    sim::Simulator s(
-        sim::load_scenario(std::string(PT_SOURCE_DIR) + "/tools/scenarios/" + scenario + ".yaml"),
-        1);
+Capture simulate(const std::string& scenario, const std::string& model, double seconds) {
+    sim::Simulator s(load_with_sensor(scenario, model), 1);
     Capture c;
     const auto dir = std::filesystem::temp_directory_path() /
                      ("persontrack-bench-daemon-" + std::to_string(::getpid()));
+    const std::string name = scenario + (model.empty() ? "" : "-" + model);
     std::filesystem::create_directories(dir);
-    c.meta_path = (dir / (scenario + ".json")).string();
+    c.meta_path = (dir / (name + ".json")).string();
     std::ofstream(c.meta_path) << sim::metadata_json(s.info());
     c.period_s = s.frame_period_s();
     const auto& pf = s.format();
@@ -130,6 +143,25 @@ std::map<std::string, double> thread_cpu_ns() {
     }
     ::closedir(dir);
     return out;
+}
+
+// Resident set (VmRSS) or its peak (VmHWM) of this process in MiB, from /proc/self/status.
+double rss_mib(const char* field) {
+    std::ifstream in("/proc/self/status");
+    std::string line;
+    const std::string key = std::string(field) + ":";
+    while (std::getline(in, line))
+        if (line.compare(0, key.size(), key) == 0)
+            return std::atof(line.c_str() + key.size()) / 1024;
+    return -1;
+}
+
+// CPU (ns) of all the daemon's threads (named pt-*) together.
+double daemon_cpu_ns(const std::map<std::string, double>& cpu) {
+    double sum = 0;
+    for (const auto& [name, ns] : cpu)
+        if (name.compare(0, 3, "pt-") == 0) sum += ns;
+    return sum;
 }
 
 // A blocking TCP line reader on its own thread, stamping each TRACKS line's arrival.
@@ -201,10 +233,13 @@ double percentile(std::vector<double> v, double q) {
     return v[std::min(v.size() - 1, size_t(q * double(v.size() - 1) + 0.5))];
 }
 
-void BM_DaemonPath(benchmark::State& state, const char* scenario) {
+// scenario: a file of tools/scenarios; model: a built-in sensor replacing its own ("" keeps it).
+void BM_DaemonPath(benchmark::State& state, const char* scenario, const char* model) {
     spdlog::set_level(spdlog::level::warn);
-    const Capture cap = simulate(scenario, seconds_wanted());
+    const Capture cap = simulate(scenario, model, seconds_wanted());
     for (auto _ : state) {
+        // The capture is held in memory by the bench: the daemon's own memory is the growth.
+        const double rss_before = rss_mib("VmRSS");
         daemon::DaemonConfig config = daemon::load_config("", {{"sensor.metadata", cap.meta_path},
                                                                {"sensor.bind", "127.0.0.1"},
                                                                {"sensor.lidar_port", "0"},
@@ -256,6 +291,7 @@ void BM_DaemonPath(benchmark::State& state, const char* scenario) {
         const double wall_ns = std::chrono::duration<double, std::nano>(Steady::now() - t0).count();
         const auto cpu1 = thread_cpu_ns();
         const auto snap = d.snapshot();
+        const double rss_after = rss_mib("VmRSS");
         reader.stop();
 
         std::vector<double> lat_ms;
@@ -285,6 +321,10 @@ void BM_DaemonPath(benchmark::State& state, const char* scenario) {
         state.counters["cpu_input_pct"] = cpu_pct("pt-input");
         state.counters["cpu_worker_pct"] = cpu_pct("pt-worker");
         state.counters["cpu_output_pct"] = cpu_pct("pt-output");
+        const double cpu_all = 100.0 * (daemon_cpu_ns(cpu1) - daemon_cpu_ns(cpu0)) / wall_ns;
+        state.counters["cpu_daemon_pct"] = cpu_all;
+        state.counters["rss_daemon_mib"] = rss_after - rss_before;
+        state.counters["rss_process_mib"] = rss_after;
         state.counters["packets"] = double(snap.lidar_packets);
         state.counters["packets_lost"] = double(snap.lost_packets);
         state.counters["packets_late"] = double(snap.late_packets);
@@ -294,23 +334,34 @@ void BM_DaemonPath(benchmark::State& state, const char* scenario) {
         std::fprintf(stderr,
                      "%s: %zu frames at %.0f Hz, %zu lines: latency (last packet sent -> TRACKS "
                      "line received) median %.2f ms, p99 %.2f ms, max %.1f ms; CPU of one core: "
-                     "input %.1f %%, worker %.1f %%, output %.1f %%; %llu packets, %llu lost, "
+                     "input %.1f %%, worker %.1f %%, output %.1f %%, all pt-* threads %.1f %%; "
+                     "RSS daemon %.1f MiB (process %.1f MiB); %llu packets, %llu lost, "
                      "%llu late, %llu scans dropped, %llu incomplete\n",
                      scenario, sent.size(), 1.0 / cap.period_s, lat_ms.size(), median,
                      percentile(lat_ms, 0.99), percentile(lat_ms, 1.0), cpu_pct("pt-input"),
-                     cpu_pct("pt-worker"), cpu_pct("pt-output"),
-                     (unsigned long long)snap.lidar_packets, (unsigned long long)snap.lost_packets,
-                     (unsigned long long)snap.late_packets, (unsigned long long)snap.scans_dropped,
+                     cpu_pct("pt-worker"), cpu_pct("pt-output"), cpu_all, rss_after - rss_before,
+                     rss_after, (unsigned long long)snap.lidar_packets,
+                     (unsigned long long)snap.lost_packets, (unsigned long long)snap.late_packets,
+                     (unsigned long long)snap.scans_dropped,
                      (unsigned long long)snap.scans_incomplete);
     }
     std::filesystem::remove(cap.meta_path);
 }
 
-BENCHMARK_CAPTURE(BM_DaemonPath, 1024x20, "baseline-1024x20")
+BENCHMARK_CAPTURE(BM_DaemonPath, 1024x20, "baseline-1024x20", "")
     ->Iterations(1)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_DaemonPath, 2048x10, "baseline-2048x10")
+BENCHMARK_CAPTURE(BM_DaemonPath, 2048x10, "baseline-2048x10", "")
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+// 128 beams (the OS-0-128's metadata) at its two densest modes: 4x the pixels of the above.
+BENCHMARK_CAPTURE(BM_DaemonPath, 128x1024x20, "baseline-1024x20", "OS-0-128")
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DaemonPath, 128x2048x10, "baseline-2048x10", "OS-0-128")
     ->Iterations(1)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
