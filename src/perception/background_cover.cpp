@@ -6,6 +6,7 @@
 #include <cstring>
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#include <xmmintrin.h>
 #endif
 
 namespace persontrack::perception {
@@ -73,13 +74,13 @@ inline Lanes load_lanes(const float* p) {
 
 inline void store_lanes(float* p, const Lanes& v) { std::memcpy(p, &v, sizeof v); }
 
-// sqrt of each lane, of 0 where the lane is negative (those rays miss the sphere).
+// sqrt of each lane (NaN where negative: those rays miss the sphere and are not read).
 inline Lanes sqrt_lanes(Lanes v) {
 #if defined(__SSE2__)
-    return Lanes(_mm_sqrt_ps(_mm_max_ps(__m128(v), _mm_setzero_ps())));
+    return Lanes(_mm_sqrt_ps(__m128(v)));
 #else
     Lanes r;
-    for (size_t i = 0; i < kLanes; ++i) r[i] = v[i] > 0.f ? std::sqrt(v[i]) : 0.f;
+    for (size_t i = 0; i < kLanes; ++i) r[i] = std::sqrt(v[i]);
     return r;
 #endif
 }
@@ -110,16 +111,16 @@ void pass_block(const RunKernel& k, const PixelRays& rays, size_t p0, size_t n, 
     for (; j < n; ++j) {
         const float t = rx[j] * cx + (ry[j] * cy + rz[j] * cz);
         const float q = c2 - t * t;
-        const float hw = q > rho2 ? 0.f : std::sqrt(rho2 - q);
+        const float hw = q > rho2 ? 0.f : std::sqrt(rho2 - q);  // not read when q > rho2
         out.perp2[j] = q;
         out.lo[j] = t - hw;
         out.hi[j] = t + hw;
     }
 }
 
-// Pixels [p0, p1) of one image row (contiguous: the window's wrap splits it into two runs).
-void cover_run(const RunKernel& k, const PixelRays& rays, const uint8_t* mark, size_t p0, size_t p1,
-               RangeSlot* slots) {
+// Pixels [p0, p1) of one image row, any voxel (slab cut, marks).
+void cover_run_any(const RunKernel& k, const PixelRays& rays, const uint8_t* mark, size_t p0,
+                   size_t p1, RangeSlot* slots) {
     Block blk;
     const float rho2 = k.rho2, cz = k.cz, band = k.band;
     const bool slab = k.slab;
@@ -135,6 +136,77 @@ void cover_run(const RunKernel& k, const PixelRays& rays, const uint8_t* mark, s
             add_interval(slots[p], lo, hi);
         }
     }
+}
+
+#if defined(__SSE2__)
+// (m ? a : b) per lane.
+inline __m128 select(__m128 m, __m128 a, __m128 b) {
+    return _mm_or_ps(_mm_and_ps(m, a), _mm_andnot_ps(m, b));
+}
+
+// The voxel's values in every lane.
+struct Broadcast {
+    __m128 cx, cy, cz, c2, rho2;
+};
+
+// Four pixels of a run whose voxel has no slab cut and no marks (creation): their slots are
+// transposed into lanes (all first intervals, all second ones) and the two common cases, a free
+// or an overlapping first interval (nine calls in ten), are taken in the lanes; the rest go
+// through add_interval. std::min(a, b) is _mm_min_ps(b, a) and std::max(a, b) _mm_max_ps(b, a),
+// to the bit (ties, signed zeros, NaN).
+inline __attribute__((always_inline)) void cover_four(const Broadcast& k, const PixelRays& rays,
+                                                      size_t p, RangeSlot* slots) {
+    const __m128 t = _mm_add_ps(_mm_mul_ps(_mm_loadu_ps(rays.x + p), k.cx),
+                                _mm_add_ps(_mm_mul_ps(_mm_loadu_ps(rays.y + p), k.cy),
+                                           _mm_mul_ps(_mm_loadu_ps(rays.z + p), k.cz)));
+    const __m128 q = _mm_sub_ps(k.c2, _mm_mul_ps(t, t));
+    const __m128 pass = _mm_cmpngt_ps(q, k.rho2);  // !(perp2 > rho2), as the scalar test
+    if (_mm_movemask_ps(pass) == 0) return;
+    const __m128 hw = _mm_sqrt_ps(_mm_sub_ps(k.rho2, q));
+    const __m128 lo = _mm_sub_ps(t, hw), hi = _mm_add_ps(t, hw);
+    // RangeSlot is {lo[0], lo[1], hi[0], hi[1]}: after the transpose s0 holds the four lo[0].
+    float* f = &slots[p].lo[0];
+    __m128 s0 = _mm_loadu_ps(f), s1 = _mm_loadu_ps(f + 4), s2 = _mm_loadu_ps(f + 8),
+           s3 = _mm_loadu_ps(f + 12);
+    _MM_TRANSPOSE4_PS(s0, s1, s2, s3);
+    const __m128 free0 = _mm_cmpgt_ps(s0, s2);
+    const __m128 overlap0 = _mm_and_ps(_mm_cmple_ps(lo, s2), _mm_cmpge_ps(hi, s0));
+    const __m128 set = _mm_and_ps(pass, free0);
+    const __m128 join = _mm_andnot_ps(free0, _mm_and_ps(pass, overlap0));
+    s0 = select(set, lo, select(join, _mm_min_ps(lo, s0), s0));
+    s2 = select(set, hi, select(join, _mm_max_ps(hi, s2), s2));
+    _MM_TRANSPOSE4_PS(s0, s1, s2, s3);
+    _mm_storeu_ps(f, s0);
+    _mm_storeu_ps(f + 4, s1);
+    _mm_storeu_ps(f + 8, s2);
+    _mm_storeu_ps(f + 12, s3);
+    const int rest = _mm_movemask_ps(_mm_andnot_ps(_mm_or_ps(set, join), pass));
+    if (rest == 0) return;
+    alignas(16) float l[4], h[4];
+    _mm_store_ps(l, lo);
+    _mm_store_ps(h, hi);
+    for (int i = 0; i < 4; ++i)
+        if (rest & (1 << i)) add_interval(slots[p + size_t(i)], l[i], h[i]);
+}
+
+// Pixels [p0, p1) of one image row for a voxel without slab cut or marks.
+void cover_run_plain(const RunKernel& k, const PixelRays& rays, size_t p0, size_t p1,
+                     RangeSlot* slots) {
+    const Broadcast b{_mm_set1_ps(k.cx), _mm_set1_ps(k.cy), _mm_set1_ps(k.cz), _mm_set1_ps(k.c2),
+                      _mm_set1_ps(k.rho2)};
+    size_t p = p0;
+    for (; p + 4 <= p1; p += 4) cover_four(b, rays, p, slots);
+    if (p < p1) cover_run_any(k, rays, nullptr, p, p1, slots);
+}
+#endif
+
+// Pixels [p0, p1) of one image row (contiguous: the window's wrap splits it into two runs).
+void cover_run(const RunKernel& k, const PixelRays& rays, const uint8_t* mark, size_t p0, size_t p1,
+               RangeSlot* slots) {
+#if defined(__SSE2__)
+    if (!mark && !k.slab) return cover_run_plain(k, rays, p0, p1, slots);
+#endif
+    cover_run_any(k, rays, mark, p0, p1, slots);
 }
 
 }  // namespace
