@@ -182,7 +182,10 @@ if(PERSONTRACK_TESTS)
       add_dependencies(test_${layer} persontrackd)
     endif()
     # A test that printed PT_SKIP's marker (tests/support/paths.h) counts as skipped, not passed.
+    # -w NoTests: a ctest name that matches no test case (ctest splits names at ';') fails
+    # instead of passing with "No tests ran".
     catch_discover_tests(test_${layer} TEST_PREFIX "${layer}: "
+                         EXTRA_ARGS -w NoTests
                          WORKING_DIRECTORY "${CMAKE_BINARY_DIR}"
                          PROPERTIES SKIP_REGULAR_EXPRESSION "PT_TEST_SKIPPED: ")
   endforeach()

@@ -17,29 +17,21 @@
 #include <sstream>
 
 #include "config_keys.h"
+#include "persontrack/yaml_read.h"
 
 namespace persontrack::daemon {
 namespace detail {
 
 std::string Place::where() const {
-    if (mark.line < 0 || source.rfind("--set ", 0) == 0) return source;  // overrides: no file
-    return source + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+    if (source.rfind("--set ", 0) == 0) return source;  // overrides: no file
+    return yaml::position(source, mark);
 }
 
 void Place::fail(const std::string& what) const {
     throw ConfigError(where() + ": " + key + ": " + what);
 }
 
-namespace {
-
-std::string shown(const YAML::Node& n) {
-    if (n.IsScalar()) return "'" + n.Scalar() + "'";
-    if (n.IsSequence()) return "a list";
-    if (n.IsMap()) return "a mapping";
-    return "nothing";
-}
-
-}  // namespace
+using yaml::shown;
 
 std::string read_string(const YAML::Node& n, const Place& p) {
     if (n.IsNull()) return "";
@@ -65,9 +57,9 @@ long long read_int(const YAML::Node& n, const Place& p, long long lo, long long 
 }
 
 double read_double(const YAML::Node& n, const Place& p, double lo, double hi, bool lo_open) {
-    double v = 0;
-    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v))
-        p.fail("expected a number, got " + shown(n));
+    const std::optional<double> number = yaml::finite_number(n);
+    if (!number) p.fail("expected a number, got " + shown(n));
+    const double v = *number;
     std::ostringstream range;
     range << (lo_open ? "greater than " : "at least ") << lo << " and at most " << hi;
     if ((lo_open ? v <= lo : v < lo) || v > hi)

@@ -212,7 +212,8 @@ struct ScriptCursor {
     int held = -1;
 
     [[noreturn]] void fail(const Action& a, const std::string& why) const {
-        throw ScenarioError(sc.source + ":" + std::to_string(a.line) + ": script: " + why);
+        throw ScenarioError(sc.source + ":" + std::to_string(a.line) + ":" +
+                            std::to_string(a.column) + ": script: " + why);
     }
     Segment& append(ActionKind k, double dur) {
         pt.segments.push_back(base_segment(k, t, dur, pos, h, s, held >= 0));

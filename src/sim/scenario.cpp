@@ -10,6 +10,8 @@
 #include <initializer_list>
 #include <sstream>
 
+#include "persontrack/yaml_read.h"
+
 namespace persontrack::sim {
 
 namespace {
@@ -25,25 +27,20 @@ struct Ctx {
     std::string source;
     [[noreturn]] void fail(const YAML::Node& n, const std::string& field,
                            const std::string& why) const {
-        const int line = n.IsDefined() ? n.Mark().line + 1 : 0;
-        throw ScenarioError(source + ":" + std::to_string(line) + ": " + field + ": " + why);
+        const YAML::Mark m = n.IsDefined() ? n.Mark() : YAML::Mark::null_mark();
+        throw ScenarioError(yaml::position(source, m) + ": " + field + ": " + why);
     }
     void only(const YAML::Node& n, const std::string& where,
               std::initializer_list<const char*> keys) const {
         if (!n.IsMap()) fail(n, where, "expected a mapping");
-        for (const auto& kv : n) {
-            const std::string k = kv.first.as<std::string>();
-            bool ok = false;
-            for (const char* a : keys) ok = ok || k == a;
-            if (!ok) fail(kv.first, where.empty() ? k : where + "." + k, "unknown key");
-        }
+        const YAML::Node k = yaml::unknown_key(n, keys);
+        if (k.IsDefined())
+            fail(k, where.empty() ? k.Scalar() : where + "." + k.Scalar(), "unknown key");
     }
     double num(const YAML::Node& n, const std::string& field) const {
-        try {
-            return n.as<double>();
-        } catch (const YAML::Exception&) {
-            fail(n, field, "expected a number");
-        }
+        const std::optional<double> v = yaml::finite_number(n);
+        if (!v) fail(n, field, "expected a number, got " + yaml::shown(n));
+        return *v;
     }
     std::string str(const YAML::Node& n, const std::string& field) const {
         if (!n.IsScalar()) fail(n, field, "expected a string");
@@ -291,6 +288,7 @@ Action parse_action(const Ctx& cx, const YAML::Node& n) {
     if (!n.IsMap() || n.size() == 0) cx.fail(n, "script[]", "expected {action: value, ...}");
     Action a;
     a.line = n.Mark().line + 1;
+    a.column = n.Mark().column + 1;
     const std::string key = n.begin()->first.as<std::string>();
     const YAML::Node v = n.begin()->second;
     const std::string f = "script." + key;
@@ -433,8 +431,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     try {
         root = YAML::Load(yaml_text);
     } catch (const YAML::Exception& e) {
-        throw ScenarioError(source_name + ":" + std::to_string(e.mark.line + 1) +
-                            ": yaml: " + e.msg);
+        throw ScenarioError(yaml::position(source_name, e.mark) + ": yaml: " + e.msg);
     }
     Scenario s;
     s.source = source_name;
@@ -505,7 +502,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
 
 Scenario load_scenario(const std::string& path) {
     std::ifstream in(path);
-    if (!in) throw ScenarioError(path + ":0: file: cannot be read");
+    if (!in) throw ScenarioError(path + ": file: cannot be read");
     std::stringstream ss;
     ss << in.rdbuf();
     const auto parent = std::filesystem::path(path).parent_path();

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "persontrack/yaml_read.h"
 #include "persontrack/zones/zones.h"
 
 namespace persontrack::zones {
@@ -17,10 +18,7 @@ struct Where {
     std::string key;
     YAML::Mark mark;
     [[noreturn]] void fail(const std::string& what) const {
-        std::string at = source;
-        if (mark.line >= 0)
-            at += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
-        throw ZoneFileError(at + ": " + key + ": " + what);
+        throw ZoneFileError(yaml::position(source, mark) + ": " + key + ": " + what);
     }
     Where at(const std::string& sub, const YAML::Node& n) const {
         return {source, key + sub, n.Mark().line >= 0 ? n.Mark() : mark};
@@ -28,10 +26,9 @@ struct Where {
 };
 
 double number(const YAML::Node& n, const Where& w) {
-    double v = 0;
-    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v))
-        w.fail("expected a number");
-    return v;
+    const std::optional<double> v = yaml::finite_number(n);
+    if (!v) w.fail("expected a number, got " + yaml::shown(n));
+    return *v;
 }
 
 std::vector<Point2> points(const YAML::Node& n, const Where& w, size_t at_least) {

@@ -179,7 +179,8 @@ TEST_CASE("every capture tool gives the same exit code and text for the same bad
     }
 }
 
-TEST_CASE("the tools that need metadata say how to give it; info works without", "[cli][errors]") {
+TEST_CASE("the tools that need metadata say how to give it, and info works without",
+          "[cli][errors]") {
     const Inputs& in = inputs();
     for (const Tool& t : tools()) {
         const Run r = run(command_for(t.args, in.orphan, ""));
@@ -198,7 +199,7 @@ TEST_CASE("the tools that need metadata say how to give it; info works without",
 TEST_CASE("a frame the capture does not hold is a usage error in every tool", "[cli][errors]") {
     const Inputs& in = inputs();
     const std::string d = dir().string();
-    for (const std::string args :
+    for (const std::string& args :
          {"dump " + in.pcap + " --frame 5000",
           "render " + in.pcap + " --frame 5000 --out " + d + "/f.png",
           "render --labels " + in.pcap + " --frame 5000 --out " + d + "/f.png"}) {
@@ -212,7 +213,7 @@ TEST_CASE("a frame the capture does not hold is a usage error in every tool", "[
 TEST_CASE("an output that cannot be written is exit 73 in every tool", "[cli][errors]") {
     const Inputs& in = inputs();
     const std::string bad = "/nonexistent/dir/x";
-    for (const std::string args :
+    for (const std::string& args :
          {"dump " + in.pcap + " --out " + bad, "replay " + in.pcap + " -q --out " + bad,
           "render " + in.pcap + " --out " + bad, "render --labels " + in.pcap + " --out " + bad}) {
         const Run r = run(args);
@@ -266,7 +267,7 @@ TEST_CASE("out-of-range arguments are usage errors (64) before any input is read
           "[cli][errors]") {
     // Proves issue 20 item 8: these ran (or failed later with another code) before.
     const Inputs& in = inputs();
-    for (const std::string args :
+    for (const std::string& args :
          {"info " + in.pcap + " --lidar-port 99999", "info " + in.pcap + " --imu-port 0",
           "digest " + in.pcap + " --lidar-port 70000", "dump " + in.pcap + " --frame -3",
           "dump " + in.pcap + " --frame 70000", "bench " + in.pcap + " --frames -1",
@@ -286,7 +287,7 @@ TEST_CASE("a negative count or duration is refused with the rule, not CLI11's 1.
     // Proves the sign checks say "must be 0 or more" in a short line: CLI11 2.1's own
     // NonNegativeNumber printed its upper bound as a 309-digit number.
     const Inputs& in = inputs();
-    for (const std::string args :
+    for (const std::string& args :
          {"bench " + in.pcap + " --frames -1", "replay " + in.pcap + " --frames -1",
           std::string("sim x.yaml --frames -2"), std::string("eval --min-points -1")}) {
         const Run r = run(args);
@@ -382,7 +383,7 @@ TEST_CASE("a missing scenario is exit 66 in every tool that simulates", "[cli][e
     // sim and render --labels said 65 (the scenario loader's "file:" error) for a file that is
     // not there; bench said 66. One case, one code.
     const std::string absent = (dir() / "absent.yaml").string(), out = (dir() / "s.png").string();
-    for (const std::string args :
+    for (const std::string& args :
          {"sim " + absent + " --out " + (dir() / "s.pcap").string(),
           "render " + absent + " --out " + out, "render --labels " + absent + " --out " + out,
           "bench " + absent}) {

@@ -9,8 +9,8 @@
 #include "persontrack/io/pcap_scans.h"
 #include "persontrack/ouster/imu_packet.h"
 #include "persontrack/ouster/metadata.h"
-#include "persontrack/perception/point_lut.h"
 #include "persontrack/perception/pipeline.h"
+#include "persontrack/perception/point_lut.h"
 #include "persontrack/perception/view_motion.h"
 #include "persontrack/sim/simulator.h"
 #include "support/paths.h"
@@ -90,7 +90,7 @@ TEST_CASE("view motion: a turned view is moving at once, settles after still sca
     CHECK(settled_at == 10 + p.still_scans);
 }
 
-TEST_CASE("view motion: a view that keeps shaking never settles; disabled it never moves",
+TEST_CASE("view motion: a view that keeps shaking never settles, and disabled it never moves",
           "[perception][view_motion]") {
     std::mt19937 rng(3);
     ViewMotion vm, off(ViewMotionParams{false});

@@ -129,8 +129,15 @@ TEST_CASE("persontrack sim reports bad scenarios with distinct exit codes", "[si
     std::ofstream(bad) << "duration: 5\nsensor:\n  lidar_mode: 1024x30\n";
     const auto r = run("sim " + bad + " --out " + (dir / "x.pcap").string(), dir);
     CHECK(r.code == kExitDataErr);
-    CHECK(r.err.find(bad + ":3: sensor.lidar_mode") != std::string::npos);
+    CHECK(r.err.find(bad + ":3:15: sensor.lidar_mode") != std::string::npos);
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);  // one line
+
+    // A script mistake is found when the timeline is built: still one line, the file named once.
+    std::ofstream(bad) << "duration: 5\npersons:\n  - id: 1\n    start: [3, 3]\n    script:\n"
+                          "      - place: box9\n";
+    const auto script = run("sim " + bad + " --out " + (dir / "x.pcap").string(), dir);
+    CHECK(script.code == kExitDataErr);
+    CHECK(script.err == "persontrack sim: " + bad + ":6:9: script: unknown prop 'box9'\n");
 
     const auto missing = run("sim " + (dir / "none.yaml").string() + " --out x.pcap", dir);
     CHECK(missing.code == kExitNoInput);

@@ -232,7 +232,7 @@ TEST_CASE("render --labels counts the tracks its labels show, tentative ones too
     CHECK_THAT(caption, Catch::Contains(std::to_string(tentative.size()) + " tentative)"));
 }
 
-TEST_CASE("render's default view makes a person large; the plain picture has a legend",
+TEST_CASE("render's default view makes a person large, and the plain picture has a legend",
           "[sim][cli][render]") {
     // Proves issue 20 item 9: at the old default (40 px/m over 14 m) a person was about 20 px.
     // The default now frames the persons: the 0.5 m match circle spans 100 px or more. And the

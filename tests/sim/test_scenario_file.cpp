@@ -38,23 +38,23 @@ TEST_CASE("every scenario in tools/scenarios loads and lasts 20-60 s", "[sim][sc
     CHECK(n >= 11);
 }
 
-TEST_CASE("scenario mistakes are reported with file:line: field", "[sim][scenario-file]") {
-    CHECK(error_of("duration: 5\nsenor: {}\n") == "t.yaml:2: senor: unknown key");
+TEST_CASE("scenario mistakes are reported with file:line:col: field", "[sim][scenario-file]") {
+    CHECK(error_of("duration: 5\nsenor: {}\n") == "t.yaml:2:1: senor: unknown key");
     CHECK(error_of("duration: 5\nsensor: {lidar_mode: 4096x10}\n").find("lidar_mode") !=
           std::string::npos);
-    CHECK(error_of("duration: 5\nsensor: {profile: RNG15}\n").find("t.yaml:2: sensor.profile") ==
+    CHECK(error_of("duration: 5\nsensor: {profile: RNG15}\n").find("t.yaml:2:19: sensor.profile") ==
           0);
-    CHECK(error_of("duration: abc\n") == "t.yaml:1: duration: expected a number");
+    CHECK(error_of("duration: abc\n") == "t.yaml:1:11: duration: expected a number, got 'abc'");
     CHECK(error_of("duration: 5\nobjects:\n  - {at: [1, 1], size: [1, 1], material: wood}\n")
-              .find("t.yaml:3: object.size") == 0);
+              .find("t.yaml:3:24: object.size") == 0);
     CHECK(error_of("duration: 5\nobjects:\n  - {at: [1, 1], size: [1, 1, 1], material: gold}\n")
               .find("unknown material 'gold'") != std::string::npos);
     CHECK(error_of("duration: 5\npersons:\n  - id: 1\n    start: [3, 3]\n    script:\n"
                    "      - dance: 3\n")
-              .find("t.yaml:6: script.dance: unknown action") == 0);
+              .find("t.yaml:6:9: script.dance: unknown action") == 0);
     CHECK(error_of("duration: 5\npersons:\n  - id: 1\n    start: [3, 3]\n    script:\n"
                    "      - place: box9\n")
-              .find("t.yaml:6: script: unknown prop 'box9'") == 0);
+              .find("t.yaml:6:9: script: unknown prop 'box9'") == 0);
     CHECK(error_of("duration: 5\nsensor: {position: [20, 3]}\n").find("inside the room") !=
           std::string::npos);
     CHECK(error_of("duration: 5\nsensor: {metadata: nowhere.json}\n").find("sensor.metadata") == 0);

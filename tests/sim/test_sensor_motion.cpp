@@ -23,7 +23,7 @@ std::string error_of(const std::string& sensor_extra) {
 
 }  // namespace
 
-TEST_CASE("sensor.motion keys parse; mistakes name the field", "[sim][sensor-motion]") {
+TEST_CASE("sensor.motion keys parse, and mistakes name the field", "[sim][sensor-motion]") {
     const auto sc = sim::parse_scenario(
         pt_test::one_person_yaml(", motion: {turns: [{at: 1, over: 0.5, yaw: 5, pitch: -2}], "
                                  "vibration: {amplitude: 0.3, frequency: 12, from: 0.5, to: 1.5}}"),
@@ -34,7 +34,7 @@ TEST_CASE("sensor.motion keys parse; mistakes name the field", "[sim][sensor-mot
     CHECK(sc.sensor.motion.vibration.frequency_hz == 12);
     CHECK(sc.sensor.motion.any());
     CHECK_FALSE(sim::parse_scenario(pt_test::one_person_yaml(), "t.yaml").sensor.motion.any());
-    CHECK(error_of(", motion: {spin: 1}") == "t.yaml:2: sensor.motion.spin: unknown key");
+    CHECK(error_of(", motion: {spin: 1}") == "t.yaml:2:54: sensor.motion.spin: unknown key");
     CHECK(error_of(", motion: {turns: [{yaw: 5}]}").find("sensor.motion.turns.at: missing") !=
           std::string::npos);
     CHECK(error_of(", motion: {turns: [{at: 1, yaw: 120}]}").find("-90..90") != std::string::npos);

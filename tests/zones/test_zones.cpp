@@ -257,7 +257,7 @@ TEST_CASE("zones: a bad zones file names its line and field", "[zones]") {
     CHECK(error_of("zones:\n  - {name: a, kind: line, polygon: [[0,0],[1,1],[0,1]]}\n") ==
           "bad.yaml:2:5: zones[0]: line zone needs 'line'");
     CHECK(error_of("zones:\n  - {name: a, kind: line, line: [[0,0],[1,x]]}\n") ==
-          "bad.yaml:2:40: zones[0].line[1]: expected a number");
+          "bad.yaml:2:40: zones[0].line[1]: expected a number, got 'x'");
     CHECK(error_of("zones:\n  - {name: a, kind: line, line: [[0,0],[1,1]]}\n  - {name: a, kind: "
                    "line, line: [[0,0],[1,1]]}\n") ==
           "bad.yaml:3:5: zones[1]: a second zone named 'a'");

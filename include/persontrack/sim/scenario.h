@@ -110,7 +110,7 @@ enum class ActionKind {
 
 struct Action {
     ActionKind kind = ActionKind::Stand;
-    int line = 0;                  // in the scenario file, for messages
+    int line = 0, column = 0;      // in the scenario file (1-based), for messages
     std::vector<P2> path;          // walk
     double speed = 1.2;            // walk, m/s
     double duration = 1.0;         // stand, crouch, jumping_jacks, stretch, sit; wait_until: time

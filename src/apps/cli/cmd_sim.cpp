@@ -110,7 +110,7 @@ int run_sim(const SimOptions& o) {
                       << int(r.frames / std::max(s, 1e-9)) << " frames/s\n";
         return kExitOk;
     } catch (const sim::ScenarioError& e) {
-        return report("sim", CliError(Problem::BadInput, o.scenario, e.what()));
+        return report("sim", CliError(Problem::BadInput, "", e.what()));  // what() names the file
     } catch (const std::runtime_error& e) {  // an output that cannot be written
         return report("sim", CliError(Problem::CannotCreate, "", e.what()));
     }
