@@ -1,7 +1,6 @@
 // Fused stream lines; key order is the contract (class first), numbers rounded as the daemon's.
 #include "persontrack/fusion/fused_json.h"
 
-#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "persontrack/output/track_json.h"
@@ -11,27 +10,12 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-double round_to(double v, double scale) {
-    return std::isfinite(v) ? std::round(v * scale) / scale : 0.0;
-}
-double r3(double v) { return round_to(v, 1000.0); }
-double r2(double v) { return round_to(v, 100.0); }
+double r2(double v) { return output::json_round(v, 100.0); }
 
 Json track_object(const FusedTrack& t) {
     Json o;
-    o["id"] = t.id;
-    o["state"] = t.confirmed ? "confirmed" : "coasting";
-    o["x"] = r3(t.x);
-    o["y"] = r3(t.y);
-    o["z"] = r3(t.z);
-    o["vx"] = r3(t.vx);
-    o["vy"] = r3(t.vy);
-    o["width"] = r3(t.width);
-    o["length"] = r3(t.length);
-    o["height"] = r3(t.height);
-    o["points"] = t.points;
-    o["age"] = t.age;
-    o["missed"] = t.missed;
+    output::put_track_fields(o, {t.id, t.confirmed ? "confirmed" : "coasting", t.x, t.y, t.z, t.vx,
+                                 t.vy, t.width, t.length, t.height, t.points, t.age, t.missed});
     o["sources"] = t.sources;
     return o;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <utility>
 
 #include "persontrack/output/http_server.h"
 
@@ -40,8 +41,20 @@ void add(Histogram& h, double value) {
     h.sum += value;
 }
 
-void family(std::string& out, const std::string& name, const char* type, const std::string& help) {
-    out += "# HELP " + name + " " + help + "\n# TYPE " + name + " " + type + "\n";
+const char* to_string(MetricKind kind) {
+    switch (kind) {
+        case MetricKind::Counter:
+            return "counter";
+        case MetricKind::Gauge:
+            return "gauge";
+        case MetricKind::Histogram:
+            return "histogram";
+    }
+    return "untyped";
+}
+
+void family(std::string& out, const std::string& name, MetricKind kind, const std::string& help) {
+    out += "# HELP " + name + " " + help + "\n# TYPE " + name + " " + to_string(kind) + "\n";
 }
 
 void sample(std::string& out, const std::string& name, const std::string& labels, double value) {
@@ -63,6 +76,11 @@ std::string label_pair(const std::string& key, const std::string& value) {
     return key + "=\"" + v + "\"";
 }
 
+void single_metric(std::string& out, const MetricRow& row, double value) {
+    family(out, row.name, row.kind, row.help);
+    sample(out, row.name, "", value);
+}
+
 void histogram_samples(std::string& out, const std::string& name, const std::string& labels,
                        const Histogram& h) {
     uint64_t cumulative = 0;
@@ -76,45 +94,41 @@ void histogram_samples(std::string& out, const std::string& name, const std::str
 }
 
 std::string http_metrics_text(const HttpCounters& c) {
-    struct Row {
-        const char* name;
-        const char* type;
-        const char* help;
-        double value;
-    };
-    const Row rows[] = {
-        {"persontrack_http_requests_total", "counter", "HTTP requests read", double(c.requests)},
-        {"persontrack_http_not_found_total", "counter", "Requests for unknown paths (404)",
+    constexpr auto C = MetricKind::Counter, G = MetricKind::Gauge;
+    const std::pair<MetricRow, double> rows[] = {
+        {{"persontrack_http_requests_total", C, "HTTP requests read"}, double(c.requests)},
+        {{"persontrack_http_not_found_total", C, "Requests for unknown paths (404)"},
          double(c.not_found)},
-        {"persontrack_http_bad_requests_total", "counter",
-         "Requests that were not a readable GET (400, 405)", double(c.bad_requests)},
-        {"persontrack_http_refused_total", "counter",
-         "Viewers over output.http.max_clients (503) and connections over the cap",
+        {{"persontrack_http_bad_requests_total", C,
+          "Requests that were not a readable GET (400, 405)"},
+         double(c.bad_requests)},
+        {{"persontrack_http_refused_total", C,
+          "Viewers over output.http.max_clients (503) and connections over the cap"},
          double(c.refused)},
-        {"persontrack_http_viewers", "gauge", "Live-view WebSocket viewers connected",
+        {{"persontrack_http_viewers", G, "Live-view WebSocket viewers connected"},
          double(c.viewers)},
-        {"persontrack_http_viewers_accepted_total", "counter", "Live-view viewers accepted",
+        {{"persontrack_http_viewers_accepted_total", C, "Live-view viewers accepted"},
          double(c.viewers_accepted)},
-        {"persontrack_http_viewers_dropped_slow_total", "counter",
-         "Viewers closed because their socket did not drain", double(c.viewers_dropped_slow)},
-        {"persontrack_http_frames_sent_total", "counter", "Frames sent to viewers",
+        {{"persontrack_http_viewers_dropped_slow_total", C,
+          "Viewers closed because their socket did not drain"},
+         double(c.viewers_dropped_slow)},
+        {{"persontrack_http_frames_sent_total", C, "Frames sent to viewers"},
          double(c.frames_sent)},
-        {"persontrack_http_frames_skipped_total", "counter",
-         "Frames a viewer never got because a newer one replaced them", double(c.frames_skipped)},
-        {"persontrack_http_sent_bytes_total", "counter", "WebSocket payload bytes sent",
+        {{"persontrack_http_frames_skipped_total", C,
+          "Frames a viewer never got because a newer one replaced them"},
+         double(c.frames_skipped)},
+        {{"persontrack_http_sent_bytes_total", C, "WebSocket payload bytes sent"},
          double(c.bytes_sent)},
-        {"persontrack_http_queued_bytes", "gauge", "Frame bytes held for viewers now",
+        {{"persontrack_http_queued_bytes", G, "Frame bytes held for viewers now"},
          double(c.queued_bytes)},
-        {"persontrack_http_queued_bytes_max", "gauge", "The most frame bytes ever held for viewers",
+        {{"persontrack_http_queued_bytes_max", G, "The most frame bytes ever held for viewers"},
          double(c.queued_bytes_max)},
-        {"persontrack_http_messages_ignored_total", "counter",
-         "Messages viewers sent (discarded: read-only)", double(c.messages_ignored)},
+        {{"persontrack_http_messages_ignored_total", C,
+          "Messages viewers sent (discarded: read-only)"},
+         double(c.messages_ignored)},
     };
     std::string out;
-    for (const Row& r : rows) {
-        family(out, r.name, r.type, r.help);
-        sample(out, r.name, "", r.value);
-    }
+    for (const auto& [row, value] : rows) single_metric(out, row, value);
     return out;
 }
 

@@ -11,19 +11,28 @@ namespace {
 
 using Json = nlohmann::ordered_json;  // keeps insertion order, so `class` stays first
 
+double r3(double v) { return json_round(v, 1000.0); }
+double r2(double v) { return json_round(v, 100.0); }
+
+Json track_object(const perception::TrackOutput& t) {
+    Json o;
+    put_track_fields(o, {t.id, perception::to_string(t.state), t.x, t.y, t.z, t.vx, t.vy, t.width,
+                         t.length, t.height, t.points, t.age, t.missed});
+    return o;
+}
+
+}  // namespace
+
 // Millimetre / mm-per-second resolution is far below the sensor's noise; keeps lines short.
-double round_to(double v, double scale) {
+double json_round(double v, double scale) {
     if (!std::isfinite(v))
         return 0.0;  // JSON has no NaN/Inf; a broken value must not break clients
     return std::round(v * scale) / scale;
 }
-double r3(double v) { return round_to(v, 1000.0); }
-double r2(double v) { return round_to(v, 100.0); }
 
-Json track_object(const perception::TrackOutput& t) {
-    Json o;
+void put_track_fields(Json& o, const TrackFields& t) {
     o["id"] = t.id;
-    o["state"] = perception::to_string(t.state);  // the wire names (frame_result.cpp)
+    o["state"] = t.state;  // the wire names (frame_result.cpp)
     o["x"] = r3(t.x);
     o["y"] = r3(t.y);
     o["z"] = r3(t.z);
@@ -35,10 +44,7 @@ Json track_object(const perception::TrackOutput& t) {
     o["points"] = t.points;
     o["age"] = t.age;
     o["missed"] = t.missed;
-    return o;
 }
-
-}  // namespace
 
 std::string iso_time(uint64_t host_time_ns) {
     const std::time_t secs = static_cast<std::time_t>(host_time_ns / 1000000000ull);

@@ -21,12 +21,6 @@ using pt_test::wait_until;
 
 namespace {
 
-#define PT_REQUIRE_MOSQUITTO()                                                    \
-    do {                                                                          \
-        if (pt_test::mosquitto_bin().empty())                                     \
-            PT_SKIP("mosquitto is not installed (tools/install-deps brings it)"); \
-    } while (0)
-
 constexpr const char* kOffline = R"({"class":"STATUS","state":"offline"})";
 
 // The last STATUS line a TCP client reads within timeout_s (null when none).

@@ -13,37 +13,13 @@
 #include "daemon/line_client.h"
 #include "daemon/loopback_daemon.h"
 #include "daemon/process.h"
-#include "persontrack/sim/scenario.h"
-#include "persontrack/sim/simulator.h"
 #include "support/paths.h"
+#include "support/zones_walk.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-// The demo walk (room frame: sensor at (0.6, 3.5), 1.3 m up), 40 frames: the walker is first
-// seen near (4.6, 5), crosses y=3.8 going south and enters the area south of y=3.
-struct Scene {
-    std::string pcap, meta, zones;
-};
-
-const Scene& scene() {
-    static Scene s;
-    if (!s.pcap.empty()) return s;
-    const auto dir = pt_test::scratch_dir("zones-daemon");
-    s = {(dir / "walk.pcap").string(), (dir / "walk.json").string(), (dir / "zones.yaml").string()};
-    auto scenario = persontrack::sim::load_scenario(
-        (pt_test::source_dir() / "tools" / "scenarios" / "demo-512x10.yaml").string());
-    persontrack::sim::Simulator sim(scenario, 1);
-    persontrack::sim::write_simulation(sim, s.pcap, "", s.meta, 40);
-    std::ofstream(s.zones)
-        << "zones:\n"
-           "  - {name: aisle, kind: line, line: [[3, 3.8], [8, 3.8]]}\n"
-           "  - {name: south, kind: count, polygon: [[4, 0.5], [9, 0.5], [9, 3], "
-           "[4, 3]]}\n";
-    return s;
-}
 
 struct Totals {
     int64_t aisle_out = 0, south_entries = 0, south_occupancy = 0;
@@ -79,17 +55,14 @@ Totals totals_of_file(const std::string& path) {
     return t;
 }
 
-std::vector<std::string> args_with(const Scene& s, const std::string& state_file,
-                                   const std::string& history_db) {
-    return pt_test::loopback_daemon_args(
-        s.meta, {"--replay", s.pcap, "--loop", "--rate", "2", "--set", "zones.file=" + s.zones,
-                 "--set", "zones.state_file=" + state_file, "--set",
-                 "zones.history_db=" + history_db, "--set", "output.counts_interval_s=0.5", "--set",
-                 "site.x=0.6", "--set", "site.y=3.5", "--set", "site.z=1.3"});
+std::vector<std::string> args_with(const std::string& state_file, const std::string& history_db) {
+    return pt_test::zones_walk_args({"--rate", "2", "--set", "zones.state_file=" + state_file,
+                                     "--set", "zones.history_db=" + history_db, "--set",
+                                     "output.counts_interval_s=0.5"});
 }
 
-std::vector<std::string> args(const Scene& s, const fs::path& dir) {
-    return args_with(s, (dir / "zone-totals.json").string(), (dir / "history.sqlite").string());
+std::vector<std::string> args(const fs::path& dir) {
+    return args_with((dir / "zone-totals.json").string(), (dir / "history.sqlite").string());
 }
 
 // What a daemon's stream shows while its zone store's disk is stuck or failing.
@@ -150,12 +123,11 @@ struct Reader {
 
 TEST_CASE("persontrackd zones: site frame, events, counts kept across SIGKILL, history",
           "[daemon][zones]") {
-    const Scene& s = scene();
     const fs::path dir = pt_test::scratch_dir("zones-daemon-run");
     fs::remove(dir / "zone-totals.json");
     fs::remove(dir / "history.sqlite");
 
-    pt_test::Child first(args(s, dir), (dir / "first.log").string());
+    pt_test::Child first(args(dir), (dir / "first.log").string());
     const int port = first.wait_log_int(R"(track stream on tcp \S+ \(port (\d+)\))", 20);
     REQUIRE(port > 0);
     pt_test::LineClient c1(static_cast<uint16_t>(port));
@@ -203,7 +175,7 @@ TEST_CASE("persontrackd zones: site frame, events, counts kept across SIGKILL, h
     const Totals saved = totals_of_file((dir / "zone-totals.json").string());
     CHECK((saved == seen || saved == before));
 
-    pt_test::Child second(args(s, dir), (dir / "second.log").string());
+    pt_test::Child second(args(dir), (dir / "second.log").string());
     const int port2 = second.wait_log_int(R"(track stream on tcp \S+ \(port (\d+)\))", 20);
     REQUIRE(port2 > 0);
     CHECK(second.wait_log("zone totals of 2 zones continued from", 5));
@@ -255,7 +227,6 @@ TEST_CASE("persontrackd zones: site frame, events, counts kept across SIGKILL, h
 // stops the daemon (it gives a stuck write 5 s).
 TEST_CASE("persontrackd zones: a stuck or failing state disk never stops the tracks",
           "[daemon][zones]") {
-    const Scene& s = scene();
     const fs::path dir = pt_test::scratch_dir("zones-daemon-disk");
     fs::remove_all(dir / "state");
     fs::create_directories(dir / "state");
@@ -266,7 +237,7 @@ TEST_CASE("persontrackd zones: a stuck or failing state disk never stops the tra
     const std::string broken = (dir / "a-file" / "history.sqlite").string();
 
     SECTION("a write that hangs") {
-        pt_test::Child d(args_with(s, state, (dir / "state" / "history.sqlite").string()),
+        pt_test::Child d(args_with(state, (dir / "state" / "history.sqlite").string()),
                          (dir / "stuck.log").string());
         const int port = d.wait_log_int(R"(track stream on tcp \S+ \(port (\d+)\))", 20);
         REQUIRE(port > 0);
@@ -283,7 +254,7 @@ TEST_CASE("persontrackd zones: a stuck or failing state disk never stops the tra
         CHECK(d.wait_log("zone store: a write of the zone totals or history has not finished", 1));
     }
     SECTION("writes that fail") {
-        pt_test::Child d(args_with(s, (dir / "a-file" / "zone-totals.json").string(), broken),
+        pt_test::Child d(args_with((dir / "a-file" / "zone-totals.json").string(), broken),
                          (dir / "failing.log").string());
         const int port = d.wait_log_int(R"(track stream on tcp \S+ \(port (\d+)\))", 20);
         REQUIRE(port > 0);

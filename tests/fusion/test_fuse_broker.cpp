@@ -19,12 +19,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-#define PT_REQUIRE_MOSQUITTO()                                                    \
-    do {                                                                          \
-        if (pt_test::mosquitto_bin().empty())                                     \
-            PT_SKIP("mosquitto is not installed (tools/install-deps brings it)"); \
-    } while (0)
-
 struct SiteSensor {
     std::string sn;
     double x, y, yaw;

@@ -18,12 +18,6 @@ using pt_test::wait_until;
 
 namespace {
 
-#define PT_REQUIRE_MOSQUITTO()                                                    \
-    do {                                                                          \
-        if (pt_test::mosquitto_bin().empty())                                     \
-            PT_SKIP("mosquitto is not installed (tools/install-deps brings it)"); \
-    } while (0)
-
 MqttSinkOptions options_for(int port, const std::string& prefix) {
     MqttSinkOptions o;
     o.broker.host = "127.0.0.1";

@@ -29,6 +29,14 @@ inline std::string mosquitto_bin() {
     return "";
 }
 
+// Skips the test case on a host without the broker (PT_SKIP, support/paths.h, which the test
+// includes; the benchmarks do not); call it before any check.
+#define PT_REQUIRE_MOSQUITTO()                                                    \
+    do {                                                                          \
+        if (pt_test::mosquitto_bin().empty())                                     \
+            PT_SKIP("mosquitto is not installed (tools/install-deps brings it)"); \
+    } while (0)
+
 // A port nothing listens on now (the kernel's choice, released at once).
 inline int free_tcp_port() {
     const int fd = ::socket(AF_INET, SOCK_STREAM, 0);

@@ -13,36 +13,14 @@
 #include "daemon/line_client.h"
 #include "daemon/loopback_daemon.h"
 #include "daemon/process.h"
-#include "persontrack/sim/scenario.h"
-#include "persontrack/sim/simulator.h"
 #include "support/paths.h"
+#include "support/zones_walk.h"
 #include "web/web_client.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-struct Scene {
-    std::string pcap, meta, zones;
-};
-
-// The demo walk, 40 frames (4 s), with a line and a count zone in the room's frame.
-const Scene& scene() {
-    static Scene s;
-    if (!s.pcap.empty()) return s;
-    const auto dir = pt_test::scratch_dir("live-view");
-    s = {(dir / "walk.pcap").string(), (dir / "walk.json").string(), (dir / "zones.yaml").string()};
-    auto scenario = persontrack::sim::load_scenario(
-        (pt_test::source_dir() / "tools" / "scenarios" / "demo-512x10.yaml").string());
-    persontrack::sim::Simulator sim(scenario, 1);
-    persontrack::sim::write_simulation(sim, s.pcap, "", s.meta, 40);
-    std::ofstream(s.zones) << "zones:\n"
-                              "  - {name: aisle, kind: line, line: [[3, 3.8], [8, 3.8]]}\n"
-                              "  - {name: south, kind: count, polygon: [[4, 0.5], [9, 0.5], "
-                              "[9, 3], [4, 3]]}\n";
-    return s;
-}
 
 struct Daemon {
     pt_test::Child child;
@@ -54,26 +32,11 @@ struct Daemon {
         http = child.wait_log_int(R"(live view on http://\S+ \(port (\d+)\))", 30);
     }
     static std::vector<std::string> args(std::vector<std::string> extra) {
-        const Scene& s = scene();
-        std::vector<std::string> a = {"--replay",
-                                      s.pcap,
-                                      "--loop",
-                                      "--set",
-                                      "output.http.listen=127.0.0.1:0",
-                                      "--set",
-                                      "zones.file=" + s.zones,
-                                      "--set",
-                                      "zones.state_file=",
-                                      "--set",
-                                      "zones.history_db=",
-                                      "--set",
-                                      "site.x=0.6",
-                                      "--set",
-                                      "site.y=3.5",
-                                      "--set",
-                                      "site.z=1.3"};
+        std::vector<std::string> a = {"--set", "output.http.listen=127.0.0.1:0",
+                                      "--set", "zones.state_file=",
+                                      "--set", "zones.history_db="};
         a.insert(a.end(), extra.begin(), extra.end());
-        return pt_test::loopback_daemon_args(s.meta, a);
+        return pt_test::zones_walk_args(a);
     }
 };
 

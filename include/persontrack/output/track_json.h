@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 
 #include "persontrack/perception/frame_result.h"
@@ -14,6 +15,20 @@ constexpr int kProtoMinor = 0;
 // One TRACKS line (no trailing newline). host_time_ns is the host's wall clock in ns since epoch.
 std::string tracks_line(const perception::FrameResult& result, uint64_t host_time_ns,
                         double latency_ms);
+// The fields every track object carries, in wire order, from the daemon's TrackOutput and the
+// fusion's FusedTrack alike: doubles, so a fused position keeps the digits a float would lose.
+struct TrackFields {
+    int64_t id = 0;
+    const char* state = "";
+    double x = 0, y = 0, z = 0, vx = 0, vy = 0;
+    double width = 0, length = 0, height = 0;
+    int64_t points = 0, age = 0, missed = 0;
+};
+// Appends them to `o` (metres and m/s to the millimetre); the caller adds its own keys after.
+void put_track_fields(nlohmann::ordered_json& o, const TrackFields& t);
+// v rounded to 1/scale (r3 = millimetres); 0 for NaN and Inf, which JSON cannot carry.
+double json_round(double v, double scale);
+
 // ISO-8601 UTC with milliseconds: "2026-12-12T08:36:17.123Z".
 std::string iso_time(uint64_t host_time_ns);
 
