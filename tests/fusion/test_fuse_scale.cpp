@@ -66,8 +66,7 @@ TEST_CASE("fuse keeps up with 16 sensors on one broker: every person one fused t
     // anything: it runs a cycle per tick (not one catch-up at the end), reads every line, never
     // calls a sensor gone, and each of the 32 persons is one fused track with one global id
     // whose sources are exactly the sensor of its bay.
-    if (pt_test::mosquitto_bin().empty())
-        PT_SKIP("mosquitto is not installed (tools/install-deps brings it)");
+    PT_REQUIRE_MOSQUITTO();
     const fs::path dir = pt_test::scratch_dir("fuse-scale");
     pt_test::Broker broker(dir);
     REQUIRE(broker.start());
