@@ -210,7 +210,10 @@ TEST_CASE("live view: over output.http.max_clients a viewer gets 503, counted in
 
 TEST_CASE("live view: a viewer that never reads slows neither the daemon nor other viewers",
           "[web][daemon]") {
-    Daemon d("slow", {"--set", "output.http.max_fps=10", "--set", "output.status_interval_s=0.5"});
+    // Replayed at 3x (30 scans a second, 30 frames a viewer) so the 200 frames read take ~7 s,
+    // not 20: what is proven is counted in frames, not in seconds.
+    Daemon d("slow", {"--rate", "3", "--set", "output.http.max_fps=30", "--set",
+                      "output.status_interval_s=0.5"});
     REQUIRE(d.http > 0);
     const auto port = static_cast<uint16_t>(d.http);
     // Handshake, then never a read again, with a receive buffer as small as the kernel allows.
