@@ -23,12 +23,6 @@ int64_t steady_ns() {
         .count();
 }
 
-uint64_t host_ns() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
-}
-
 }  // namespace
 
 void Daemon::State::start_input() {

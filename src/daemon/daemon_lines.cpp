@@ -11,14 +11,14 @@
 
 namespace persontrack::daemon {
 
-using Json = nlohmann::ordered_json;
+using OrderedJson = nlohmann::ordered_json;
 
 namespace {
 
 double centi(double v) { return std::round(v * 100) / 100; }
 
 // The estimated mount tilt (issue 14): where it came from, pitch and roll, whether levelled.
-void add_tilt(Json& j, const perception::Tilt& t) {
+void add_tilt(OrderedJson& j, const perception::Tilt& t) {
     j["tilt_source"] = perception::to_string(t.source);
     j["pitch_deg"] = centi(t.pitch_deg);
     j["roll_deg"] = centi(t.roll_deg);
@@ -35,7 +35,7 @@ std::string daemon_version_line(const ouster::SensorInfo& info, const std::strin
     v.sensor = info.prod_line;
     v.lidar_mode = info.lidar_mode;
     v.preset = preset;
-    Json j = Json::parse(output::version_line(v));
+    OrderedJson j = OrderedJson::parse(output::version_line(v));
     j["sensor_sn"] = info.prod_sn;
     j["firmware"] = info.fw_rev;
     j["udp_profile_lidar"] = ouster::to_string(info.udp_profile_lidar);
@@ -81,8 +81,8 @@ namespace {
 
 // {"size": n, "status": n, ...}: every packet_check.h reason, zeros included, so a consumer
 // sees the full set.
-Json bad_reasons(const ouster::BatcherCounters& b) {
-    Json j = Json::object();
+OrderedJson bad_reasons(const ouster::BatcherCounters& b) {
+    OrderedJson j = OrderedJson::object();
     for (size_t r = 1; r < size_t(ouster::PacketReject::kCount); ++r)
         j[ouster::reject_reason_name(ouster::PacketReject(r))] =
             ouster::reject_count(b, ouster::PacketReject(r));
@@ -108,7 +108,7 @@ std::string daemon_status_line(const StatusInputs& s) {
     c.clients_dropped_lines = s.clients_dropped_lines;
     c.tracks = s.tracks;
     c.background_ready = s.background_ready;
-    Json j = Json::parse(output::status_line(c));
+    OrderedJson j = OrderedJson::parse(output::status_line(c));
     const uint64_t cols =
         s.columns_per_packet > 0 ? static_cast<uint64_t>(s.columns_per_packet) : 16;
     j["packets_lost"] = (b.lost_columns + cols - 1) / cols;  // whole packets never received

@@ -32,6 +32,13 @@
 
 namespace persontrack::daemon {
 
+// The host's wall clock in ns since the epoch (the stream's `time`), for all three threads.
+inline uint64_t host_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::system_clock::now().time_since_epoch())
+        .count();
+}
+
 using Steady = std::chrono::steady_clock;
 
 struct ScanItem {

@@ -19,12 +19,6 @@
 namespace persontrack::daemon {
 namespace {
 
-uint64_t host_ns() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
-}
-
 double ms_between(Steady::time_point a, Steady::time_point b) {
     return std::chrono::duration<double, std::milli>(b - a).count();
 }
