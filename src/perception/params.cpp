@@ -27,6 +27,7 @@ PipelineParams preset_params(const std::string& name) {
                                     "' (expected default or paper)");
     // As written in the thesis: sensor-axis normal shares, ROIs take every point, no retirement,
     // last-shift prediction, greedy GNN, fixed gate, recovery leaves the centre alone.
+    p.mixed_pixels.enabled = false;
     p.background.retire_see_through = false;
     p.background.absorb_static_scans = 0;
     p.background.absorb_unmoved_track_s = 0;

@@ -13,6 +13,7 @@
 #include "persontrack/perception/frame_gap.h"
 #include "persontrack/perception/furniture_split.h"
 #include "persontrack/perception/level_frame.h"
+#include "persontrack/perception/mixed_pixels.h"
 #include "persontrack/perception/movement.h"
 #include "persontrack/perception/object_split.h"
 #include "persontrack/perception/scan_geometry.h"
@@ -87,6 +88,7 @@ struct Pipeline::Impl {
     ViewMotion view_motion;      // the sensor bumped or moving (issue 20)
     GravityEstimator gravity;    // the IMU's still accelerometer readings (issue 14)
     ScanPoints levelled;         // the scan in the level frame, when the sensor is tilted
+    ScanPoints unmixed;          // the scan without its mixed pixels
     bool raw_voxelized = false;  // `voxels` holds the creation scan's, as it came (floor tilt)
 
     explicit Impl(const PipelineParams& p)
@@ -95,15 +97,16 @@ struct Pipeline::Impl {
           tracker(p.tracker, p.frame_period_s),
           view_motion(p.view_motion) {}
 
-    FrameResult process(const ScanPoints& scan_in) {
+    FrameResult process(const ScanPoints& raw) {
         Stopwatch total;
         FrameResult out;
-        out.frame_id = scan_in.frame_id;
-        out.sensor_time_ns = scan_in.sensor_time_ns;
-        if (!has_image(scan_in)) return out;
-        if (scene.geom.valid() && (scene.geom.w != scan_in.w || scene.geom.h != scan_in.h))
-            forget();                              // another lidar mode
-        if (view_moves(scan_in, out)) return out;  // no tracks until the view is still again
+        out.frame_id = raw.frame_id;
+        out.sensor_time_ns = raw.sensor_time_ns;
+        if (!has_image(raw)) return out;
+        if (scene.geom.valid() && (scene.geom.w != raw.w || scene.geom.h != raw.h))
+            forget();                          // another lidar mode
+        if (view_moves(raw, out)) return out;  // no tracks until the view is still again
+        const ScanPoints& scan_in = without_mixed_pixels(raw);
         const bool create = background.needs_creation();
         if (create) choose_frame(scan_in);
         const ScanPoints& scan = perception_view(scan_in);
@@ -252,6 +255,14 @@ struct Pipeline::Impl {
         voxelize(scan, scene.geom, params.voxel, nullptr, scratch, voxels);
         raw_voxelized = true;  // the creation scan reuses these when the view stays as it is
         return floor_up(voxels, up) ? tilt_of(up, TiltSource::Floor) : Tilt{};
+    }
+
+    const ScanPoints& without_mixed_pixels(const ScanPoints& scan) {
+        if (!params.mixed_pixels.enabled) return scan;
+        // Once the model is built, a one-column sliver of a partly hidden person looks alike.
+        if (background.ready() && !params.mixed_pixels.while_tracking) return scan;
+        drop_mixed_pixels(scan, params.mixed_pixels, unmixed);
+        return unmixed;
     }
 
     const ScanPoints& perception_view(const ScanPoints& scan) {

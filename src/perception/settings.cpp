@@ -25,6 +25,15 @@ constexpr double kMax = 1000.0, kLong = 1000000.0;
 #define PT_OPTION(path, meaning) PT_ROW(path, 0, 0, false, "", meaning)
 
 const std::vector<Setting> kSettings = {
+    PT_OPTION(mixed_pixels.enabled,
+              "Drop mixed pixels from the scans that build the background model: a return alone "
+              "inside a depth step's gap along its row (the footprint straddled the edge) is no "
+              "surface, and would make open space background"),
+    PT_OPTION(mixed_pixels.while_tracking,
+              "Also drop them on every scan after the model is built (then one-column slivers "
+              "of partly hidden persons go too)"),
+    PT_NUMBER(mixed_pixels.step_min_m, 0, kMax, "m", "A depth step is more than this"),
+    PT_NUMBER(mixed_pixels.step_share, 0, 1, "", "... and more than this share of the range"),
     PT_ROW(voxel.radius, 0, 5, kOpen, "m",
            "r: a voxel holds the points within r of its search point (so it spans at most 2r)"),
     PT_NUMBER(voxel.min_points, 0, kLong, "points", "Minimum density of a moving voxel (Alg. 2)"),

@@ -54,6 +54,14 @@ struct VoxelParams {
     float floor_band = 0.06f;  // m above the floor where any voxel is ground (noisy normals)
 };
 
+// Mixed pixels at depth edges (mixed_pixels.h): a range inside a step's gap is no surface.
+struct MixedPixelParams {
+    bool enabled = true;          // on the scans that build the background model
+    bool while_tracking = false;  // also on every scan after (cuts slivers of hidden persons)
+    float step_min_m = 0.3f;  // m, a depth step is more than this (a link gap: closer joins anyway)
+    float step_share = 0.05f;  // and more than this share of the range
+};
+
 struct BackgroundParams {
     int calibration_scans = 4;  // scans after the first that refine the model (4.2.1)
     float radius_factor =
@@ -202,6 +210,7 @@ struct LevelParams {
 struct PipelineParams {
     std::string preset = "default";  // "default" or "paper"
     float frame_period_s = 0.1f;     // s, from the sensor mode (0.05 at 20 Hz)
+    MixedPixelParams mixed_pixels;
     VoxelParams voxel;
     BackgroundParams background;
     SegmentationParams segmentation;
