@@ -64,6 +64,18 @@ pipeline:
   # Every value below is the "default" preset's; they are commented out so that the
   # preset chooses them. Uncomment a line to override that one value. (Written by
   # tools/gen-config-pipeline from the settings table, src/perception/settings.cpp.)
+  mixed_pixels:
+    # Drop mixed pixels from the scans that build the background model: a return alone inside a
+    # depth step's gap along its row (the footprint straddled the edge) is no surface, and would
+    # make open space background (paper: false)
+    # enabled: true
+    # Also drop them on every scan after the model is built (then one-column slivers of partly
+    # hidden persons go too)
+    # while_tracking: false
+    # A depth step is more than this (m; 0 <= x <= 1000)
+    # step_min_m: 0.3
+    # ... and more than this share of the range (0 <= x <= 1)
+    # step_share: 0.05
   voxel:
     # r: a voxel holds the points within r of its search point (so it spans at most 2r) (m; 0 <
     # x <= 5)
