@@ -5,8 +5,8 @@
 
 #include "persontrack/io/pcap_scans.h"
 #include "persontrack/ouster/metadata.h"
-#include "persontrack/perception/point_lut.h"
 #include "persontrack/perception/pipeline.h"
+#include "persontrack/perception/point_lut.h"
 #include "persontrack/perception/supervoxel.h"
 #include "scene_helpers.h"
 #include "support/paths.h"
@@ -60,6 +60,8 @@ TEST_CASE("real captures: the model built from a frame finds no movement in it a
         REQUIRE(valid > 1000);
         auto p = preset_params("default");
         p.background.calibration_scans = 0;
+        // The model leaves out the frame's mixed pixels; the second pass must drop them too.
+        p.mixed_pixels.while_tracking = true;
         p.debug = true;
         {
             auto all_background = p;

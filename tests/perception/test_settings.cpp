@@ -56,7 +56,8 @@ TEST_CASE("the paper preset differs from the default where params.cpp sets it",
           "[perception][settings]") {
     // The method as written switches off every measured improvement, and nothing else.
     const auto d = differing_settings(preset_params("paper"), preset_params("default"));
-    const std::vector<std::string> expected = {"background.retire_see_through",
+    const std::vector<std::string> expected = {"mixed_pixels.enabled",
+                                               "background.retire_see_through",
                                                "background.absorb_static_scans",
                                                "background.absorb_unmoved_track_s",
                                                "background.absorb_startup_unmoved_s",
