@@ -117,6 +117,11 @@ pipeline:
     # absorb_unmoved_track_s: 2.0
     # The radius of absorb_unmoved_track_s (m; 0 <= x <= 1000)
     # unmoved_radius: 0.3
+    # unmoved_radius applies to the track's centre smoothed over this span, measured from its
+    # mean over the first span (a static thing seen in fragments jumps by more than the radius
+    # scan to scan; a raw jump of twice the radius is a move); a track unmoved only so is
+    # absorbed two spans later. 0 = the raw centre (s; 0 <= x <= 1000000)
+    # unmoved_smoothing_s: 0.75
     # A track seen since start-up that stays within unmoved_radius this long is a person-sized
     # thing (coat stand, plant, a pillar cut by the view), not a person: its object joins the
     # model; a person standing from start-up is tracked again once it walks. 0 = never (s; 0 <=

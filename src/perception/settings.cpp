@@ -71,6 +71,11 @@ const std::vector<Setting> kSettings = {
               "birthplace this long is a revealed surface, not a person: its object joins the "
               "model. 0 = never"),
     PT_NUMBER(background.unmoved_radius, 0, kMax, "m", "The radius of absorb_unmoved_track_s"),
+    PT_NUMBER(background.unmoved_smoothing_s, 0, kLong, "s",
+              "unmoved_radius applies to the track's centre smoothed over this span, measured "
+              "from its mean over the first span (a static thing seen in fragments jumps by "
+              "more than the radius scan to scan; a raw jump of twice the radius is a move); a "
+              "track unmoved only so is absorbed two spans later. 0 = the raw centre"),
     PT_NUMBER(background.absorb_startup_unmoved_s, 0, kLong, "s",
               "A track seen since start-up that stays within unmoved_radius this long is a "
               "person-sized thing (coat stand, plant, a pillar cut by the view), not a person: "

@@ -78,6 +78,9 @@ struct BackgroundParams {
     // this long is a revealed surface, not a person: its object joins the model. 0 = never.
     float absorb_unmoved_track_s = 2.0f;
     float unmoved_radius = 0.3f;  // m
+    // The span over which a track's centre is smoothed before unmoved_radius applies (a static
+    // thing seen in fragments jitters by more than that radius scan to scan). 0 = raw centre.
+    float unmoved_smoothing_s = 0.75f;
     // A track seen since start-up that stays within unmoved_radius this long is taken for a
     // person-sized thing (coat stand, plant, a pillar cut by the view): persons standing from
     // start-up are tracked this long, and again once they walk. 0 = never (issue 14).
