@@ -126,7 +126,7 @@ pipeline:
     # thing (coat stand, plant, a pillar cut by the view), not a person: its object joins the
     # model; a person standing from start-up is tracked again once it walks. 0 = never (s; 0 <=
     # x <= 1000000; paper: 0.0)
-    # absorb_startup_unmoved_s: 2e+01
+    # absorb_startup_unmoved_s: 1e+01
     # Persons walk into view: a track born after start-up is not reported before it has moved
     # hold_unmoved_radius from where it appeared (a revealed corner's centroid jitters less: up
     # to ~0.2 m when persons pass in front of it; a walker is past that when confirmed) (paper:

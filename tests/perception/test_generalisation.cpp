@@ -89,7 +89,7 @@ TEST_CASE("person-sized things present at start-up stop being persons, a standin
     // tests/scenarios/startup-still-things.yaml: a coat stand, a plant and a sign are there
     // from the first scan, as is a person standing still for 8 s before walking. Without
     // background.absorb_startup_unmoved_s the things are confirmed persons to the end; with it
-    // they are gone after 20 s, while the person is tracked standing and walking.
+    // they are gone after it (10 s), while the person is tracked standing and walking.
     auto run_scene = [](float startup_s, int& early_false, int& late_false, double& recall) {
         auto p = perception::preset_params("default");
         p.background.absorb_startup_unmoved_s = startup_s;
@@ -111,7 +111,7 @@ TEST_CASE("person-sized things present at start-up stop being persons, a standin
     run_scene(0.f, early, late, recall);  // the rule off: what the test guards against
     CHECK(late > 0);
     run_scene(perception::BackgroundParams{}.absorb_startup_unmoved_s, early, late, recall);
-    CHECK(perception::BackgroundParams{}.absorb_startup_unmoved_s <= 20.f);
+    CHECK(perception::BackgroundParams{}.absorb_startup_unmoved_s <= 10.f);
     CHECK(late == 0);
     CHECK(recall >= 0.9);
 }

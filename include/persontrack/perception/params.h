@@ -84,7 +84,7 @@ struct BackgroundParams {
     // A track seen since start-up that stays within unmoved_radius this long is taken for a
     // person-sized thing (coat stand, plant, a pillar cut by the view): persons standing from
     // start-up are tracked this long, and again once they walk. 0 = never (issue 14).
-    float absorb_startup_unmoved_s = 20.0f;
+    float absorb_startup_unmoved_s = 10.0f;
     // Persons walk into view: a track born after start-up is not reported before it has moved
     // hold_unmoved_radius from where it appeared (a revealed corner's centroid jitters less:
     // up to ~0.2 m when persons pass in front of it; a walker is past that when confirmed).
