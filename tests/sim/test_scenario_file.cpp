@@ -62,6 +62,37 @@ TEST_CASE("scenario mistakes are reported with file:line:col: field", "[sim][sce
     CHECK(error_of("duration: 5\n") == "");
 }
 
+// Proves each section's key table reaches nested sections, script parameters and the list
+// items, and that a box's and a cylinder's keys are not silently mixed.
+TEST_CASE("scenario key tables: nested keys, action parameters, shapes", "[sim][scenario-file]") {
+    CHECK(error_of("duration: 5\nsensor: {motion: {vibration: {amp: 1}}}\n") ==
+          "t.yaml:2:31: sensor.motion.vibration.amp: unknown key");
+    CHECK(error_of("duration: 5\nsensor: {motion: {turns: [{over: 1}]}}\n") ==
+          "t.yaml:2:27: sensor.motion.turns.at: missing");
+    CHECK(error_of("duration: 5\nroom: {doorways: [{wall: north, at: 1, depth: 1}]}\n") ==
+          "t.yaml:2:40: room.doorways[].depth: unknown key");
+    CHECK(error_of("duration: 5\nroom: {doorways: [{at: 1}]}\n").find("doorway.wall: missing") !=
+          std::string::npos);
+    CHECK(error_of("duration: 5\nmaterials: {foo: {shine: 2}}\n") ==
+          "t.yaml:2:19: materials.foo.shine: unknown key");
+    CHECK(error_of("duration: 5\npersons:\n  - id: 1\n    start: [3, 3]\n    script:\n"
+                   "      - stand: 2\n        speed: 1\n") ==
+          "t.yaml:7:9: script.stand.speed: unknown parameter");
+    CHECK(error_of("duration: 5\npersons:\n  - id: 1\n    start: [3, 3]\n    script:\n"
+                   "      - walk: [[4, 4]]\n        speed: -1\n") ==
+          "t.yaml:7:16: script.walk.speed: must be > 0");
+    CHECK(error_of("duration: 5\nobjects: [{at: [1, 1], type: cylinder, radius: 0.3, height: 2, "
+                   "size: [1, 1, 1]}]\n")
+              .find("object.size: for a box") != std::string::npos);
+    CHECK(error_of("duration: 5\nobjects: [{at: [1, 1], size: [1, 1, 1], height: 2}]\n")
+              .find("object.height: for a cylinder") != std::string::npos);
+    CHECK(error_of("duration: 5\nobjects: {at: [1, 1]}\n") ==
+          "t.yaml:2:10: objects: expected a list");
+    CHECK(error_of("duration: 5\nobjects: [{at: [1, 1], type: cylinder, radius: 0.3, height: 2}]\n"
+                   "persons: [{id: 1, start: [3, 3], script: [{walk: [[4, 4]], speed: 2}, "
+                   "{stretch: up, duration: 2}, {jump: 2}, {sit: 3}]}]\n") == "");
+}
+
 TEST_CASE("a missing scenario file is an error naming it", "[sim][scenario-file]") {
     CHECK_THROWS_WITH(sim::load_scenario("/nonexistent/x.yaml"),
                       Catch::Contains("/nonexistent/x.yaml") && Catch::Contains("cannot be read"));
