@@ -217,6 +217,24 @@ void AdaptiveBackground::calibrate(const ScanPoints& scan, const ScanGeometry& g
     if (--calibration_left_ <= 0) phase_ = Phase::Ready;
 }
 
+namespace {
+
+// A person's sparse fragments (its edges, a limb thinned by dropouts on dark cloth) belong to no
+// object; in the model each would make that person's rays static wherever it walks next.
+void keep_out_sparse_near(const VoxelSet& voxels, const std::vector<Object>& objects,
+                          const std::vector<int>& out_objects, float near,
+                          std::vector<char>& keep_out) {
+    for (size_t i = 0; i < voxels.voxels.size(); ++i) {
+        const SuperVoxel& v = voxels.voxels[i];
+        if (keep_out[i] || !v.sparse) continue;
+        keep_out[i] = std::any_of(out_objects.begin(), out_objects.end(), [&](int k) {
+            return ground_distance(objects[size_t(k)].centroid, v.centre) <= near;
+        });
+    }
+}
+
+}  // namespace
+
 void AdaptiveBackground::add_non_person_voxels(const ScanPoints& scan, const ScanGeometry& geom,
                                                const VoxelSet& voxels,
                                                const std::vector<Object>& objects,
@@ -237,6 +255,7 @@ void AdaptiveBackground::add_non_person_voxels(const ScanPoints& scan, const Sca
     }
     std::vector<char> keep_out;
     keep_out_person_columns(voxels, objects, out_objects, column_rho(), keep_out);
+    keep_out_sparse_near(voxels, objects, out_objects, near, keep_out);
     for (const auto& o : objects)
         if (o.person) person_memory_.push_back(o.centroid);
     std::vector<int> which;
