@@ -58,6 +58,8 @@ void draw_sensor(Draw& d, Scenario& sc, FreeSpace& space, RandomFacts& facts);
 // random_people.cpp: persons with their behaviours, and movers.
 void draw_persons(Draw& d, Scenario& sc, const FreeSpace& space, RandomFacts& facts);
 void draw_movers(Draw& d, Scenario& sc, const FreeSpace& space);
+// random_clothing.cpp: black clothes and safety-vest stripes on some of the drawn persons.
+void draw_realistic_clothing(Draw& d, Scenario& sc);
 
 // Footprints of the scene's objects blocked in a fresh FreeSpace of the room.
 FreeSpace free_space_of(const Scenario& sc);

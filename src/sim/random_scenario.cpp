@@ -8,7 +8,7 @@
 
 namespace persontrack::sim {
 
-Scenario random_scenario(uint64_t seed, RandomFacts* facts_out) {
+Scenario random_scenario(uint64_t seed, RandomFacts* facts_out, const RandomOptions& options) {
     using namespace random_limits;
     // Separate streams for place, sensor and people: a change to one part's draws leaves the
     // others of the same seed as they were.
@@ -26,6 +26,11 @@ Scenario random_scenario(uint64_t seed, RandomFacts* facts_out) {
     gen::draw_sensor(sensor, sc, space, facts);
     gen::draw_persons(people, sc, space, facts);
     gen::draw_movers(people, sc, space);
+    if (options.model == SensorModel::Ouster) {
+        sc.sensor.model = SensorModel::Ouster;
+        gen::Draw clothes(mix_seed(seed, 0, 4));
+        gen::draw_realistic_clothing(clothes, sc);
+    }
     std::ostringstream d;
     d << to_string(facts.place) << ", " << facts.model << " " << sc.sensor.lidar_mode << ", "
       << sc.persons.size() << " persons";
@@ -42,7 +47,8 @@ std::string random_header(const RandomFacts& f, const Scenario& sc) {
       << " m, " << sc.objects.size() << " objects, " << sc.room.doorways.size() << " doorways\n"
       << "sensor: " << f.model << " " << s.lidar_mode << " " << s.profile << ", "
       << (f.wall_mount ? "wall" : "mid-room") << " mount " << s.height << " m high, pitch "
-      << s.pitch_deg << ", roll " << s.roll_deg << ", yaw " << s.yaw_deg << " deg\n"
+      << s.pitch_deg << ", roll " << s.roll_deg << ", yaw " << s.yaw_deg << " deg"
+      << (s.model == SensorModel::Ouster ? ", model ouster (realistic clothing)" : "") << "\n"
       << "persons: " << sc.persons.size() << " (children " << f.children << ", runners "
       << f.runners << ", standers " << f.standers << ", sits " << f.sits << ", groups " << f.groups
       << ", crossings " << f.crossings << ", walk-ins " << f.walk_ins

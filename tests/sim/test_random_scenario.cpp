@@ -236,3 +236,42 @@ TEST_CASE("every hand-made scenario written back by scenario_yaml simulates the 
         CHECK(fa.scan.range == fb.scan.range);
     }
 }
+
+TEST_CASE("sim --random --model ouster: the same scene on the ouster model, realistic clothing",
+          "[sim][random]") {
+    // Issue 16: the generated scenes measured on the fitted sensor model must be the scenes of
+    // the default draw (place, sensor, persons, paths), only the model and clothes differing.
+    sim::RandomOptions ouster;
+    ouster.model = sim::SensorModel::Ouster;
+    int black = 0, striped = 0, persons = 0;
+    for (uint64_t seed = 1; seed <= 40; ++seed) {
+        INFO("seed " << seed);
+        const sim::Scenario plain = sim::random_scenario(seed);
+        sim::Scenario real = sim::random_scenario(seed, nullptr, ouster);
+        CHECK(plain.sensor.model == sim::SensorModel::Ideal);
+        CHECK(real.sensor.model == sim::SensorModel::Ouster);
+        const std::string yaml = sim::scenario_yaml(real);
+        sim::Scenario back;
+        REQUIRE_NOTHROW(back = sim::parse_scenario(yaml, "random.yaml"));
+        CHECK(sim::scenario_yaml(back) == yaml);
+        REQUIRE(real.persons.size() == plain.persons.size());
+        for (size_t i = 0; i < real.persons.size(); ++i) {
+            const auto &p = plain.persons[i], &r = real.persons[i];
+            CHECK(p.shirt != "cotton_black");  // the default draw has no black and no stripes
+            CHECK(p.stripes.empty());
+            black += r.shirt == "cotton_black" || r.trousers == "cotton_black";
+            striped += r.stripes == "retro_tape";
+            ++persons;
+            real.persons[i].shirt = p.shirt;
+            real.persons[i].trousers = p.trousers;
+            real.persons[i].stripes = p.stripes;
+        }
+        real.sensor.model = sim::SensorModel::Ideal;
+        CHECK(sim::scenario_yaml(real) == sim::scenario_yaml(plain));  // nothing else differs
+    }
+    // Some persons in black, fewer with stripes, most dressed as drawn.
+    CHECK(black > persons / 5);
+    CHECK(black < persons * 2 / 3);
+    CHECK(striped > 0);
+    CHECK(striped < persons / 4);
+}

@@ -37,11 +37,19 @@ struct RandomFacts {
     PlaceKind place = PlaceKind::Office;
     std::string model;  // "OS-1-32"
     bool wall_mount = true;
-    int groups = 0, crossings = 0, walk_ins = 0, sits = 0, runners = 0, children = 0,
-        standers = 0;
+    int groups = 0, crossings = 0, walk_ins = 0, sits = 0, runners = 0, children = 0, standers = 0;
 };
 
-Scenario random_scenario(uint64_t seed, RandomFacts* facts = nullptr);
+// How a generated scene's sensor and clothes are drawn (issue 16). With SensorModel::Ouster the
+// sensor gets the fitted `ouster` model and the persons realistic clothes (some in black, some
+// with retro-reflective stripes), drawn from a stream of their own: place, sensor, persons and
+// paths stay those of the default scene of the same seed, whose bytes do not change.
+struct RandomOptions {
+    SensorModel model = SensorModel::Ideal;
+};
+
+Scenario random_scenario(uint64_t seed, RandomFacts* facts = nullptr,
+                         const RandomOptions& options = {});
 
 // The scenario as a YAML file in the schema; parse_scenario(scenario_yaml(s)) gives s back
 // (numbers to 3 decimals). `header` lines are written first as comments.

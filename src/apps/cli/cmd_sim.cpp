@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -22,6 +23,7 @@ struct SimOptions {
     std::optional<uint64_t> random;  // --random SEED: a generated scenario instead of a file
     std::string write_scenario;      // where the generated scenario's YAML goes
     std::string metadata;            // with --random: this sensor instead of a drawn built-in
+    std::optional<sim::SensorModel> model;  // with --random: sensor model (and its clothing)
     int frames = -1;
     uint64_t seed = 1;
     bool quiet = false;
@@ -31,7 +33,9 @@ struct SimOptions {
 // text, so what is simulated is exactly what the file says.
 int random_scenario(const SimOptions& o, sim::Scenario& sc) {
     sim::RandomFacts facts;
-    sim::Scenario drawn = sim::random_scenario(*o.random, &facts);
+    sim::RandomOptions options;
+    options.model = o.model.value_or(sim::SensorModel::Ideal);
+    sim::Scenario drawn = sim::random_scenario(*o.random, &facts, options);
     if (!o.metadata.empty()) {  // the user's own sensor; everything else as the seed draws it
         try {
             require_file(o.metadata);
@@ -81,6 +85,10 @@ int run_sim(const SimOptions& o) {
         return report("sim", CliError(Problem::BadArgument, "",
                                       "--metadata goes with --random (a scenario file names its "
                                       "sensor in sensor.metadata)"));
+    if (o.model && !o.random)
+        return report("sim", CliError(Problem::BadArgument, "",
+                                      "--model goes with --random (a scenario file names its "
+                                      "model in sensor.model)"));
     if (o.out.empty() && (!o.random || o.write_scenario.empty()))
         return report("sim", CliError(Problem::BadArgument, "",
                                       "--out is required (with --random, --write-scenario alone "
@@ -133,6 +141,14 @@ void add_sim(CLI::App& app, int& exit_code) {
     cmd->add_option("--metadata", o->metadata,
                     "With --random: simulate the sensor of this metadata JSON instead of a drawn "
                     "built-in model (lidar mode and profile are still drawn)");
+    cmd->add_option("--model", o->model,
+                    "With --random: ideal (default) or ouster: the fitted sensor model and "
+                    "realistic clothing (some persons in black, some with retro-reflective "
+                    "stripes); the scene is otherwise the seed's default one")
+        ->transform(CLI::CheckedTransformer(
+            std::map<std::string, sim::SensorModel>{{"ideal", sim::SensorModel::Ideal},
+                                                    {"ouster", sim::SensorModel::Ouster}},
+            CLI::ignore_case));
     cmd->add_option("--out", o->out, "Output capture (pcap)");
     cmd->add_option("--truth", o->truth, "Per-frame truth, JSON lines");
     cmd->add_option("--meta-out", o->meta, "Sensor metadata JSON of the simulated sensor");
