@@ -33,6 +33,9 @@ Steady::duration status_period_of(const OutputConfig& o) {
 perception::PipelineParams effective_params(const DaemonConfig& c, const ouster::SensorInfo& info) {
     perception::PipelineParams p = params_for_sensor(c.pipeline, !c.frame_period_set, info);
     if (c.site.set) p.level.level_frame_tracks = false;
+    // Zones count a crossing made before the track's confirmation (docs/zones.md); the
+    // tentative tracks are left out of TRACKS again unless the config asked for them.
+    if (!c.zones.set.zones.empty()) p.report_tentative = true;
     return p;
 }
 

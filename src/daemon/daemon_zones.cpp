@@ -20,7 +20,8 @@ std::vector<TrackPoint> points_of(const std::vector<perception::TrackOutput>& tr
     std::vector<TrackPoint> out;
     out.reserve(tracks.size());
     for (const auto& t : tracks)
-        out.push_back({int64_t(t.id), t.x, t.y, t.z, t.state != perception::TrackState::Coasting});
+        out.push_back({int64_t(t.id), t.x, t.y, t.z, t.state != perception::TrackState::Coasting,
+                       t.state == perception::TrackState::Tentative});
     return out;
 }
 
@@ -89,6 +90,7 @@ ZoneOutput::~ZoneOutput() = default;
 
 void ZoneOutput::configure(const DaemonConfig& c, Clock::time_point now) {
     site_ = c.site;
+    show_tentative_ = c.pipeline.report_tentative;
     state_ = configured_ ? carried(zones_, state_, c.zones.set) : zones::make_state(c.zones.set);
     zones_ = c.zones.set;
     const std::string state_file = zones_.zones.empty() ? "" : state_file_of(c.zones);
@@ -136,6 +138,8 @@ void ZoneOutput::apply(perception::FrameResult& result, uint64_t host_time_ns) {
         }
     result.tracks.resize(kept);
     points.resize(kept);
+    for (const auto& t : points_of(result.tentative)) points.push_back(t);
+    if (!show_tentative_) result.tentative.clear();  // asked for by the zones only
     const zones::FrameRef at{result.frame_id, result.sensor_time_ns, host_time_ns};
     for (const auto& e : zones::update(zones_, state_, unix_s(host_time_ns), points))
         events_.push_back(zones::zone_line(zones_, e, at));

@@ -50,6 +50,7 @@ private:
     std::unique_ptr<ZoneStore> store_;
     double history_days_ = 90;
     bool configured_ = false;
+    bool show_tentative_ = false;  // pipeline.report_tentative asked by the user, not by zones
     Clock::duration interval_{};
     Clock::time_point next_counts_{};
     Clock::time_point interval_start_{};

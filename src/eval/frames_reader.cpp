@@ -122,6 +122,28 @@ std::string slurp(const std::string& path) {
     return ss.str();
 }
 
+std::vector<TrackObject> track_list(const json& tracks, const std::string& key, const Where& w) {
+    if (!tracks.is_array()) fail(w, key, "not an array");
+    std::vector<TrackObject> out;
+    for (size_t i = 0; i < tracks.size(); ++i) {
+        const json& e = tracks[i];
+        const std::string prefix = key + "[" + std::to_string(i) + "].";
+        if (!e.is_object()) fail(w, key + "[" + std::to_string(i) + "]", "not an object");
+        TrackObject t;
+        const json& id = need(e, "id", w, prefix);
+        if (!id.is_number_integer()) fail(w, prefix + "id", "not an integer");
+        t.id = id.get<int64_t>();
+        const json& st = need(e, "state", w, prefix);
+        if (!st.is_string()) fail(w, prefix + "state", "not a string");
+        t.state = st.get<std::string>();
+        t.x = number(e, "x", w, prefix);
+        t.y = number(e, "y", w, prefix);
+        t.z = e.contains("z") ? number(e, "z", w, prefix) : 0.0;
+        out.push_back(std::move(t));
+    }
+    return out;
+}
+
 }  // namespace
 
 std::vector<TruthFrame> parse_truth(const std::string& text, const std::string& name) {
@@ -147,24 +169,8 @@ std::vector<TrackFrame> parse_tracks(const std::string& text, const std::string&
         f.frame_id = frame_id(j, w);
         f.sensor_time_ns = time_ns(j, w);
         f.latency_ms = j.contains("latency_ms") ? number(j, "latency_ms", w) : 0.0;
-        const json& tracks = need(j, "tracks", w);
-        if (!tracks.is_array()) fail(w, "tracks", "not an array");
-        for (size_t i = 0; i < tracks.size(); ++i) {
-            const json& e = tracks[i];
-            const std::string prefix = "tracks[" + std::to_string(i) + "].";
-            if (!e.is_object()) fail(w, "tracks[" + std::to_string(i) + "]", "not an object");
-            TrackObject t;
-            const json& id = need(e, "id", w, prefix);
-            if (!id.is_number_integer()) fail(w, prefix + "id", "not an integer");
-            t.id = id.get<int64_t>();
-            const json& st = need(e, "state", w, prefix);
-            if (!st.is_string()) fail(w, prefix + "state", "not a string");
-            t.state = st.get<std::string>();
-            t.x = number(e, "x", w, prefix);
-            t.y = number(e, "y", w, prefix);
-            t.z = e.contains("z") ? number(e, "z", w, prefix) : 0.0;
-            f.tracks.push_back(std::move(t));
-        }
+        f.tracks = track_list(need(j, "tracks", w), "tracks", w);
+        if (j.contains("tentative")) f.tentative = track_list(j["tentative"], "tentative", w);
         frames.push_back(std::move(f));
     });
     return frames;

@@ -1,6 +1,7 @@
 // Zone counting scored against truth (zone_score.h).
 #include "persontrack/eval/zone_score.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -21,10 +22,12 @@ struct Run {
 
 void step(const zones::ZoneSet& set, zones::ZoneState& st, Run& run, uint32_t frame_id,
           uint64_t time_ns, std::vector<TrackPoint> points) {
-    const std::vector<bool> keep = zones::reported(set, st, points);
-    std::vector<TrackPoint> kept;
-    for (size_t i = 0; i < points.size(); ++i)
-        if (keep[i]) kept.push_back(points[i]);
+    // As the daemon: exclude zones filter the reported (confirmed) tracks, update() the others.
+    std::vector<TrackPoint> reported, kept;
+    for (const auto& t : points) (t.tentative ? kept : reported).push_back(t);
+    const std::vector<bool> keep = zones::reported(set, st, reported);
+    for (size_t i = 0; i < reported.size(); ++i)
+        if (keep[i]) kept.push_back(reported[i]);
     for (auto& e : zones::update(set, st, double(time_ns) * 1e-9, kept))
         if (e.how != "born" && e.how != "lost") run.events.push_back(e);  // the counted ones
     std::vector<int64_t> occ;
@@ -61,6 +64,10 @@ Run tracks_run(const zones::ZoneSet& set, const std::vector<TrackFrame>& tracks,
             if (t.state != "tentative")
                 pts.push_back(
                     site_point(p, p.tracks_in_site, t.id, t.x, t.y, t.z, t.state != "coasting"));
+        for (const auto& t : f.tentative) {  // their crossings count once they are confirmed
+            pts.push_back(site_point(p, p.tracks_in_site, t.id, t.x, t.y, t.z, true));
+            pts.back().tentative = true;
+        }
         step(set, st, run, f.frame_id, f.sensor_time_ns, std::move(pts));
     }
     return run;
@@ -118,6 +125,8 @@ ZoneMetrics score_zones(const zones::ZoneSet& set, const std::vector<TruthFrame>
                         const std::vector<TrackFrame>& tracks, const ZoneScoreParams& p) {
     const Run t = truth_run(set, truth, p), c = tracks_run(set, tracks, p);
     ZoneMetrics m;
+    m.truth_events = t.events;
+    m.track_events = c.events;
     for (size_t z = 0; z < set.zones.size(); ++z) {
         const zones::Zone& zone = set.zones[z];
         if (zone.kind == zones::ZoneKind::Exclude) continue;
@@ -188,6 +197,29 @@ std::string zone_metrics_json(const ZoneMetrics& m) {
                        {"frames_off", o.frames_off},
                        {"mean_abs_error", o.frames ? o.abs_error_sum / double(o.frames) : 0.0}});
     return j.dump();
+}
+
+std::string zone_events_jsonl(const zones::ZoneSet& set, const ZoneMetrics& m) {
+    std::vector<std::pair<const zones::ZoneEvent*, const char*>> all;
+    for (const auto& e : m.truth_events) all.push_back({&e, "truth"});
+    for (const auto& e : m.track_events) all.push_back({&e, "tracks"});
+    std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) {
+        return a.first->time_s < b.first->time_s;
+    });
+    std::string out;
+    for (const auto& [e, source] : all) {
+        nlohmann::ordered_json j{{"source", source},
+                                 {"zone", set.zones[e->zone].name},
+                                 {"event", e->event},
+                                 {"how", e->how},
+                                 {"track", e->track},
+                                 {"time_s", e->time_s},
+                                 {"x", std::round(e->x * 1000) / 1000},
+                                 {"y", std::round(e->y * 1000) / 1000}};
+        if (e->late_s > 0) j["late_s"] = e->late_s;
+        out += j.dump() + "\n";
+    }
+    return out;
 }
 
 }  // namespace persontrack::eval

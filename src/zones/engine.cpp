@@ -122,8 +122,24 @@ void end_side(const Zone& z, double half, size_t zi, int64_t id, const LineSide&
     const int side = d > 0 ? 1 : -1;
     if (std::abs(d) < half || side == was.side || !crosses_polyline(z.points, was.anchor, p))
         return;
-    out.push_back(event_of(zi, side > 0 ? "in" : "out", "coasted", id, time_s, p));
-    e.side = LineSide{side, p};
+    e.held = true;
+    e.held_event = event_of(zi, side > 0 ? "in" : "out", "coasted", id, time_s, p);
+    e.held_side = LineSide{side, p};
+}
+
+// Held `coasted` crossings whose id did not come back within kHoldCoastedS are counted now.
+void release_held(ZoneTrackState& st, double time_s, std::vector<ZoneEvent>& out) {
+    for (auto& [id, e] : st.ended) {
+        if (!e.held || time_s - e.ended_s < kHoldCoastedS - 1e-6) continue;  // 10 Hz sums
+        e.held = false;
+        e.held_event.late_s = time_s - e.held_event.time_s;
+        out.push_back(e.held_event);
+        if (e.held_event.event == "exit") {
+            e.place = -1;  // it left: found again inside is a new entry
+        } else {
+            e.side = e.held_side;
+        }
+    }
 }
 
 // Tracks no longer listed: their visits end ("lost", or "coasted" out when the track's last,
@@ -146,12 +162,16 @@ void end_tracks(const ZoneSet& zs, size_t zi, ZoneTrackState& st, const std::set
         const Visit& v = it->second;
         const TrackPoint* p = last_of(it->first);
         const bool left = p && depth(z, *p) <= -half;
-        out.push_back(exit_event(zi, left ? "coasted" : "lost", it->first, v.entered_s, time_s,
-                                 left ? Point2{p->x, p->y} : v.at));
+        // The occupancy drops now (`lost`); a crossing out waits (release_held).
+        out.push_back(exit_event(zi, "lost", it->first, v.entered_s, time_s, v.at));
         EndedTrack& e = st.ended[it->first];
         e.ended_s = time_s;
-        e.place = left ? -1 : 1;
+        e.place = 1;
         e.visit = v;
+        e.held = left;
+        if (left)
+            e.held_event =
+                exit_event(zi, "coasted", it->first, v.entered_s, time_s, Point2{p->x, p->y});
         it = st.inside.erase(it);
     }
     for (auto it = st.outside.begin(); it != st.outside.end();) {
@@ -176,6 +196,52 @@ void end_tracks(const ZoneSet& zs, size_t zi, ZoneTrackState& st, const std::set
     }
     for (auto it = st.ended.begin(); it != st.ended.end();)
         it = time_s - it->second.ended_s > kRememberEndedS ? st.ended.erase(it) : std::next(it);
+}
+
+// A tentative track inside an exclude zone is no one to count (a confirmed one is filtered by
+// reported()).
+std::vector<TrackPoint> without_excluded_tentative(const ZoneSet& zones,
+                                                   const std::vector<TrackPoint>& tracks) {
+    std::vector<TrackPoint> out;
+    out.reserve(tracks.size());
+    for (const auto& t : tracks) {
+        bool excluded = false;
+        for (const auto& z : zones.zones)
+            if (t.tentative && z.kind == ZoneKind::Exclude && depth(z, t) >= 0) excluded = true;
+        if (!excluded) out.push_back(t);
+    }
+    return out;
+}
+
+// Tentative tracks the tracker dropped (or renamed when it revived a lost id): their places and
+// waiting events go, with no `lost` and nothing remembered.
+void forget_unconfirmed(ZoneState& state, const std::set<int64_t>& now) {
+    for (int64_t id : state.tentative) {
+        if (now.count(id)) continue;
+        for (auto& st : state.per_zone) {
+            st.inside.erase(id);
+            st.outside.erase(id);
+            st.sides.erase(id);
+        }
+        state.pending.erase(id);
+    }
+}
+
+// Tracks confirmed now: the events they made while tentative are counted, in their own time.
+std::vector<ZoneEvent> released(ZoneState& state, const std::vector<TrackPoint>& tracks,
+                                double time_s) {
+    std::vector<ZoneEvent> out;
+    for (const auto& t : tracks) {
+        const auto it = state.pending.find(t.id);
+        if (t.tentative || it == state.pending.end()) continue;
+        for (auto& e : it->second) {
+            e.late_s = time_s - e.time_s;
+            count(state, e.zone, e);
+            out.push_back(std::move(e));
+        }
+        state.pending.erase(it);
+    }
+    return out;
 }
 
 }  // namespace
@@ -218,27 +284,43 @@ std::vector<bool> reported(const ZoneSet& zones, ZoneState& state,
 }
 
 std::vector<ZoneEvent> update(const ZoneSet& zones, ZoneState& state, double time_s,
-                              const std::vector<TrackPoint>& tracks) {
-    std::vector<ZoneEvent> out;
-    std::set<int64_t> now;
-    for (const auto& t : tracks) now.insert(t.id);
+                              const std::vector<TrackPoint>& listed) {
+    const std::vector<TrackPoint> tracks = without_excluded_tentative(zones, listed);
+    std::set<int64_t> now, tentative;
+    for (const auto& t : tracks) {
+        now.insert(t.id);
+        if (t.tentative) tentative.insert(t.id);
+    }
+    forget_unconfirmed(state, now);
+    std::vector<ZoneEvent> out = released(state, tracks, time_s);
     for (size_t zi = 0; zi < zones.zones.size(); ++zi) {
         ZoneTrackState& st = state.per_zone[zi];
-        const size_t first = out.size();
-        end_tracks(zones, zi, st, now, state.last, time_s, out);
+        std::vector<ZoneEvent> events;
+        end_tracks(zones, zi, st, now, state.last, time_s, events);
+        release_held(st, time_s, events);
         if (zones.zones[zi].kind == ZoneKind::Count)
-            update_count_zone(zones, zi, st, time_s, tracks, out);
+            update_count_zone(zones, zi, st, time_s, tracks, events);
         else if (zones.zones[zi].kind == ZoneKind::Line)
-            update_line(zones, zi, st, time_s, tracks, out);
-        for (size_t k = first; k < out.size(); ++k) count(state, zi, out[k]);
+            update_line(zones, zi, st, time_s, tracks, events);
+        for (auto& e : events) {
+            if (tentative.count(e.track)) {
+                state.pending[e.track].push_back(std::move(e));
+                continue;
+            }
+            count(state, zi, e);
+            out.push_back(std::move(e));
+        }
     }
+    state.tentative = std::move(tentative);
     state.last.clear();
     for (const auto& t : tracks) state.last[t.id] = t;
     return out;
 }
 
 int64_t occupancy(const ZoneState& state, size_t zone) {
-    return static_cast<int64_t>(state.per_zone[zone].inside.size());
+    int64_t n = 0;
+    for (const auto& [id, visit] : state.per_zone[zone].inside) n += !state.tentative.count(id);
+    return n;
 }
 
 void next_interval(ZoneState& state) {

@@ -52,6 +52,7 @@ std::string zone_line(const ZoneSet& zones, const ZoneEvent& e, const FrameRef& 
     j["x"] = r3(e.x);
     j["y"] = r3(e.y);
     if (e.dwell_s >= 0) j["dwell_s"] = r3(e.dwell_s);
+    if (e.late_s > 0) j["late_s"] = r3(e.late_s);  // made while the track was tentative
     return j.dump();
 }
 

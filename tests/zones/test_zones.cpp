@@ -179,8 +179,9 @@ TEST_CASE("zones: a crossing while the track was lost counts when its id comes b
 }
 
 // A track that ends while coasting, predicted across a line or out of a zone, left the view
-// there (a doorway the sensor does not see into): one crossing each, counted at its end; one
-// predicted back on its own side, or ending where it was last seen, counts nothing.
+// there (a doorway the sensor does not see into): one crossing each, counted kHoldCoastedS
+// after its end; one predicted back on its own side, or ending where it was last seen, counts
+// nothing.
 TEST_CASE("zones: a track that ends coasting across a line or out of a zone has crossed",
           "[zones]") {
     Run r;
@@ -188,7 +189,12 @@ TEST_CASE("zones: a track that ends coasting across a line or out of a zone has 
     for (double x = 3.6; x < 7.5; x += 0.1) r.frame({{1, x, 1.5, 1.0, false}});  // coasting
     CHECK(r.count("exit") == 0);  // coasting moves nobody while it coasts
     CHECK(r.count("out") == 0);
-    r.frame({});  // the hidden track ends beyond both
+    r.frame({});  // the hidden track ends beyond both: its visit ends, the crossings wait
+    CHECK(r.count("exit", "lost") == 1);
+    CHECK(pz::occupancy(r.state, 0) == 0);
+    for (int i = 0; i < 9; ++i) r.frame({});
+    CHECK(r.count("exit", "coasted") + r.count("out", "coasted") == 0);
+    r.frame({});  // kHoldCoastedS after the end
     CHECK(r.count("exit", "coasted") == 1);
     CHECK(r.count("out", "coasted") == 1);
     CHECK(r.state.total[0].exits == 1);
@@ -205,6 +211,38 @@ TEST_CASE("zones: a track that ends coasting across a line or out of a zone has 
     CHECK(stay.count("exit", "lost") == 1);
     CHECK(stay.state.total[0].exits == 0);
     CHECK(stay.state.total[1].exits + stay.state.total[1].entries == 0);
+}
+
+// The crowd scene's extra `east enter` (docs/zones.md): a hidden track's prediction ran on
+// through a wall while the person had turned round; the tracker deleted it and one scan later
+// gave its id to the person found again inside. That was no crossing out and no way back in.
+// Found again beyond the line instead, it did cross: counted once, as crossed.
+TEST_CASE("zones: a coasted crossing is dropped when the id is found again on its old side",
+          "[zones]") {
+    Run r;
+    r.walk(1, {-1, 1.5}, {3.5, 1.5}, 45);  // walks in
+    for (double x = 3.6; x < 7.5; x += 0.1) r.frame({{1, x, 1.5, 1.0, false}});
+    r.frame({});                           // ended, predicted beyond the line and out of the room
+    r.walk(1, {3.4, 1.5}, {3.0, 1.5}, 4);  // 0.1 s later: the same id, inside, seen
+    for (int i = 0; i < 30; ++i) r.frame({{1, 3.0, 1.5, 1.0, true}});
+    CHECK(r.state.total[0].entries == 1);  // the first walk in only
+    CHECK(r.state.total[0].exits == 0);
+    CHECK(r.state.total[1].entries + r.state.total[1].exits == 0);
+    CHECK(pz::occupancy(r.state, 0) == 1);  // still inside, its visit going on
+    r.walk(1, {3.0, 1.5}, {-1.0, 1.5}, 20);
+    REQUIRE(r.state.total[0].visits == 1);
+    CHECK(r.state.total[0].dwell_sum_s > 6.0);  // from the first entry
+
+    Run out;  // found again beyond the line within the hold: it crossed after all
+    out.walk(2, {2, 1.5}, {3.5, 1.5}, 10);
+    for (double x = 3.6; x < 7.5; x += 0.1) out.frame({{2, x, 1.5, 1.0, false}});
+    out.frame({});
+    out.walk(2, {7.0, 1.5}, {7.5, 1.5}, 5);
+    for (int i = 0; i < 20; ++i) out.frame({{2, 7.5, 1.5, 1.0, true}});
+    CHECK(out.state.total[0].exits == 1);  // unseen: it ended inside, found outside
+    CHECK(out.count("exit", "unseen") == 1);
+    CHECK(out.state.total[1].exits == 1);  // crossed the door line, once
+    CHECK(out.count("out", "coasted") == 0);
 }
 
 TEST_CASE("zones: exclude zones hide tracks born there for good, others while inside", "[zones]") {

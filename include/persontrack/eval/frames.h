@@ -44,6 +44,7 @@ struct TrackFrame {
     uint64_t sensor_time_ns = 0;
     double latency_ms = 0;
     std::vector<TrackObject> tracks;
+    std::vector<TrackObject> tentative;  // only in files of pipeline.report_tentative: true
 };
 
 // Lines of other classes (VERSION, STATUS, ERROR) and blank lines are skipped in tracks files.

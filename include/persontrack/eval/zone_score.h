@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "persontrack/eval/frames.h"
+#include "persontrack/zones/engine.h"
 #include "persontrack/zones/site.h"
 #include "persontrack/zones/zones.h"
 
@@ -42,7 +43,8 @@ struct OccupancyScore {
 struct ZoneMetrics {
     std::vector<DirectionScore> directions;
     std::vector<OccupancyScore> occupancy;
-    double accuracy() const;  // over every zone and direction
+    std::vector<zones::ZoneEvent> truth_events, track_events;  // the counted ones, in order
+    double accuracy() const;                                   // over every zone and direction
     double timely() const;
 };
 
@@ -50,5 +52,7 @@ ZoneMetrics score_zones(const zones::ZoneSet& set, const std::vector<TruthFrame>
                         const std::vector<TrackFrame>& tracks, const ZoneScoreParams& p);
 std::string zone_metrics_text(const ZoneMetrics& m);
 std::string zone_metrics_json(const ZoneMetrics& m);  // one JSON object
+// eval --zone-events: one JSON line per counted event, "source" truth or tracks, by time.
+std::string zone_events_jsonl(const zones::ZoneSet& set, const ZoneMetrics& m);
 
 }  // namespace persontrack::eval

@@ -17,6 +17,9 @@ struct TrackPoint {
     int64_t id = 0;
     double x = 0, y = 0, z = 0;
     bool seen = true;  // false: coasting (predicted, not seen): it holds its zones, moves none
+    // Not confirmed yet: it takes sides and crosses like any track, but its events wait for
+    // the confirmation (then released with their own time) and die with it if it never is.
+    bool tentative = false;
 };
 
 // enter/exit (count zones), in/out (lines). "how": crossed (the edge or line), born (first seen
@@ -33,6 +36,7 @@ struct ZoneEvent {
     double time_s = 0;
     double x = 0, y = 0;
     double dwell_s = -1;  // on exit: time since the enter
+    double late_s = 0;    // released this long after time_s: made while the track was tentative
 };
 
 struct ZoneCounts {
@@ -60,8 +64,15 @@ struct EndedTrack {
     Visit visit;    // inside: the visit that was open
     bool has_side = false;
     LineSide side;  // lines: the side it was last clearly on
+    // A `coasted` crossing waits kHoldCoastedS: the tracker deletes a hidden track and, a few
+    // scans later, gives the same id to the person found again where they really are; then it
+    // was no crossing. held_side: where the crossing takes a line's side once counted.
+    bool held = false;
+    ZoneEvent held_event;
+    LineSide held_side;
 };
 constexpr double kRememberEndedS = 20.0;
+constexpr double kHoldCoastedS = 1.0;  // > a new track's confirmation (confirm_window scans)
 
 struct ZoneTrackState {
     std::map<int64_t, Visit> inside;      // count zones
@@ -76,6 +87,8 @@ struct ZoneState {
     std::set<int64_t> known;             // tracks of the last reported() call, to tell a birth
     std::set<int64_t> excluded;          // born inside an exclude zone: never reported
     std::map<int64_t, TrackPoint> last;  // every track of the last update(), to end them
+    std::set<int64_t> tentative;         // tentative in the last update(): no occupancy yet
+    std::map<int64_t, std::vector<ZoneEvent>> pending;  // events of tentative tracks
 };
 
 ZoneState make_state(const ZoneSet& zones);
@@ -84,7 +97,9 @@ ZoneState make_state(const ZoneSet& zones);
 // Updates the born-inside memory.
 std::vector<bool> reported(const ZoneSet& zones, ZoneState& state,
                            const std::vector<TrackPoint>& tracks);
-// One frame: the events it causes, counters updated. Tracks missing from `tracks` have ended.
+// One frame: the events it causes, counters updated. Tracks missing from `tracks` have ended
+// (a tentative one silently: it never was anybody). A track confirmed now first releases the
+// events it made while tentative, time_s theirs, late_s how long they waited.
 std::vector<ZoneEvent> update(const ZoneSet& zones, ZoneState& state, double time_s,
                               const std::vector<TrackPoint>& tracks);
 int64_t occupancy(const ZoneState& state, size_t zone);

@@ -25,6 +25,7 @@ struct EvalOptions {
     bool breakdown = false;
     std::string events;
     std::string zones;         // --zones: score zone counting too
+    std::string zone_events;   // --zone-events: the counted zone events of truth and tracks
     std::vector<double> site;  // --site X,Y,Z[,YAW[,PITCH,ROLL]]
 };
 
@@ -84,10 +85,10 @@ void check_inputs(const EvalOptions& o, const std::vector<eval::TruthFrame>& tru
                            std::to_string(truth.back().frame_id) + "): a run of another capture?");
 }
 
-void write_events(const std::string& path, const eval::Metrics& m) {
+void write_text(const std::string& path, const std::string& text) {
     std::ofstream f(path, std::ios::binary | std::ios::trunc);
     if (!f) throw CliError(Problem::CannotCreate, path);
-    f << eval::events_jsonl(m);
+    f << text;
     if (!f.flush()) throw CliError(Problem::WriteFailed, path);
 }
 
@@ -106,13 +107,14 @@ int run_eval(const EvalOptions& o) {
                              " has no fused TRACKS lines (inputs): scored by frame_id");
         const eval::Metrics m = eval::score(truth, tracks, p);
         check_inputs(o, truth, tracks, m);
-        if (!o.events.empty()) write_events(o.events, m);
+        if (!o.events.empty()) write_text(o.events, eval::events_jsonl(m));
         if (o.zones.empty()) {
             std::cout << (o.json ? eval::metrics_json(m) + "\n" : eval::metrics_text(m));
             return kExitOk;
         }
-        const eval::ZoneMetrics zm =
-            eval::score_zones(zones_of(o.zones), truth, tracks, zone_params(o));
+        const zones::ZoneSet set = zones_of(o.zones);
+        const eval::ZoneMetrics zm = eval::score_zones(set, truth, tracks, zone_params(o));
+        if (!o.zone_events.empty()) write_text(o.zone_events, eval::zone_events_jsonl(set, zm));
         if (o.json) {
             auto j = nlohmann::ordered_json::parse(eval::metrics_json(m));
             j["zones"] = nlohmann::ordered_json::parse(eval::zone_metrics_json(zm));
@@ -159,6 +161,9 @@ void add_eval(CLI::App& app, int& exit_code) {
                     "sensor-frame tracks; a daemon's site-frame tracks file carries its own")
         ->delimiter(',')
         ->expected(3, 6);
+    cmd->add_option("--zone-events", o->zone_events,
+                    "With --zones: write every counted zone event of the truth and of the tracks "
+                    "as JSON lines to this file, by time");
     cmd->callback([o, &exit_code] { exit_code = run_eval(*o); });
 }
 
