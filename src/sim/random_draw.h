@@ -56,7 +56,8 @@ PlaceKind draw_place(Draw& d, Scenario& sc);
 // random_mount.cpp: sensor model, mode, profile and mount; blocks its stand in `space`.
 void draw_sensor(Draw& d, Scenario& sc, FreeSpace& space, RandomFacts& facts);
 // random_people.cpp: persons with their behaviours, and movers.
-void draw_persons(Draw& d, Scenario& sc, const FreeSpace& space, RandomFacts& facts);
+void draw_persons(Draw& d, Scenario& sc, const FreeSpace& space, RandomFacts& facts,
+                  Traffic traffic);
 void draw_movers(Draw& d, Scenario& sc, const FreeSpace& space);
 // random_clothing.cpp: black clothes and safety-vest stripes on some of the drawn persons.
 void draw_realistic_clothing(Draw& d, Scenario& sc);

@@ -181,8 +181,9 @@ void sitter(People& g) {
     g.sc.persons.push_back(p);
 }
 
-// Appears in the corridor behind a doorway, walks in; half of them leave through a doorway.
-void walk_in(People& g) {
+// Appears in the corridor behind a doorway, walks in; `leave` of them (half in the usual mix)
+// leave through a doorway.
+void walk_in(People& g, double leave_chance = 0.5) {
     const auto& doors = g.sc.room.doorways;
     if (doors.empty()) return wanderer(g);
     Draw& d = g.d;
@@ -196,7 +197,7 @@ void walk_in(People& g) {
     const double v = speed(g);
     p.script.push_back(walk({i}, v));
     ++g.facts.walk_ins;
-    const bool leave = d.chance(0.5);
+    const bool leave = d.chance(leave_chance);
     const double stay_until = leave ? p.appear + 0.6 * (g.T - p.appear) : g.T;
     const P2 last = wander(g, p, i, p.appear + length(o, i) / v, stay_until, v);
     if (leave) {
@@ -290,13 +291,21 @@ bool crossing(People& g) {
 
 }  // namespace
 
-void draw_persons(Draw& d, Scenario& sc, const FreeSpace& space, RandomFacts& facts) {
+void draw_persons(Draw& d, Scenario& sc, const FreeSpace& space, RandomFacts& facts,
+                  Traffic traffic) {
     People g{d, sc, space, facts, sc.duration};
-    if (d.chance(0.05)) return;  // an empty scene: nobody may be confirmed
+    const bool empty = d.chance(0.05);  // an empty scene: nobody may be confirmed
+    const bool doorways = traffic == Traffic::Doorways && !sc.room.doorways.empty();
+    if (empty && !doorways) return;
     const double area = sc.room.size[0] * sc.room.size[1];
     const int cap = std::clamp(int(area / 8), kMinPersons, kMaxPersons);  // 8 m2 per person
     const double u = std::pow(d.rng.uniform(), 2.5);                      // mostly few
     const int n = std::min(cap, kMinPersons + int(u * (kMaxPersons - kMinPersons + 1)));
+    if (doorways) {  // 4-10 walk-ins, 80 % of them leaving again: traffic through the doorways
+        const int walkers = std::clamp(n, 4, 10);
+        for (int k = 0; k < walkers; ++k) walk_in(g, 0.8);
+        return;
+    }
     if (sc.duration >= kLongDuration) stander(g, 40);  // the long stander of a long scene
     while (int(sc.persons.size()) < n) {
         const int left = n - int(sc.persons.size());

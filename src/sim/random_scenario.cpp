@@ -8,6 +8,10 @@
 
 namespace persontrack::sim {
 
+const char* to_string(Traffic traffic) {
+    return traffic == Traffic::Doorways ? "doorways" : "mixed";
+}
+
 Scenario random_scenario(uint64_t seed, RandomFacts* facts_out, const RandomOptions& options) {
     using namespace random_limits;
     // Separate streams for place, sensor and people: a change to one part's draws leaves the
@@ -16,6 +20,7 @@ Scenario random_scenario(uint64_t seed, RandomFacts* facts_out, const RandomOpti
         people(mix_seed(seed, 0, 3));
     RandomFacts facts;
     facts.seed = seed;
+    facts.traffic = options.traffic;
     Scenario sc;
     sc.name = "random-" + std::to_string(seed);
     sc.materials = default_materials();
@@ -24,7 +29,7 @@ Scenario random_scenario(uint64_t seed, RandomFacts* facts_out, const RandomOpti
     facts.place = gen::draw_place(place, sc);
     gen::FreeSpace space = gen::free_space_of(sc);
     gen::draw_sensor(sensor, sc, space, facts);
-    gen::draw_persons(people, sc, space, facts);
+    gen::draw_persons(people, sc, space, facts, options.traffic);
     gen::draw_movers(people, sc, space);
     if (options.model == SensorModel::Ouster) {
         sc.sensor.model = SensorModel::Ouster;
@@ -51,8 +56,9 @@ std::string random_header(const RandomFacts& f, const Scenario& sc) {
       << (s.model == SensorModel::Ouster ? ", model ouster (realistic clothing)" : "") << "\n"
       << "persons: " << sc.persons.size() << " (children " << f.children << ", runners "
       << f.runners << ", standers " << f.standers << ", sits " << f.sits << ", groups " << f.groups
-      << ", crossings " << f.crossings << ", walk-ins " << f.walk_ins
-      << "); movers: " << sc.movers.size() << "\n";
+      << ", crossings " << f.crossings << ", walk-ins " << f.walk_ins << ")"
+      << (f.traffic == Traffic::Doorways ? " (--traffic doorways)" : "")
+      << "; movers: " << sc.movers.size() << "\n";
     return o.str();
 }
 

@@ -112,3 +112,45 @@ TEST_CASE("eval --zones: miscounts, late events and occupancy errors are scored"
     CHECK(m.occupancy[0].frames_off > 15);  // late in, lost at 40, late again
     CHECK(m.accuracy() < 0.5);
 }
+
+TEST_CASE("eval --zones: a crossing seen only while the track was tentative is counted",
+          "[eval][zones]") {
+    // tools/scenarios/doorways.yaml's person 3 walks west from x=10.5 at start-up; the tracker
+    // sees them first at x=10.38 (tentative) and confirms them at x=10.19. A line at x=10.28
+    // lies between: from the confirmed tracks alone the track has no side before the line and
+    // the crossing is lost; with the tentative tracks (what persontrackd's zones get) it is one
+    // `in`, within 1 s of the truth's, and the tracks themselves are the same.
+    const fs::path dir = pt_test::scratch_dir("zone-eval");
+    const std::string bin = pt_test::persontrack_bin();
+    const std::string base = (dir / "early").string();
+    REQUIRE(sh(bin + " sim " + (pt_test::source_dir() / "tools/scenarios/doorways.yaml").string() +
+               " --frames 30 -q --out " + base + ".pcap --truth " + base + ".truth.jsonl" +
+               " --meta-out " + base + ".json") == 0);
+    REQUIRE(sh(bin + " replay " + base + ".pcap --zero-latency -q --out " + base + ".a.jsonl") ==
+            0);
+    REQUIRE(sh(bin + " replay " + base + ".pcap --zero-latency -q --out " + base +
+               ".b.jsonl --set pipeline.report_tentative=true") == 0);
+    std::ofstream(base + ".zones.yaml")
+        << "hysteresis_m: 0.1\nzones:\n  - name: early\n"
+           "    kind: line\n    line: [[10.28, 3.5], [10.28, 5.5]]\n";
+    auto in_of = [&](const std::string& tracks) {
+        const pe::ZoneMetrics m =
+            pe::score_zones(persontrack::zones::load_zones(base + ".zones.yaml"),
+                            pe::read_truth(base + ".truth.jsonl"), pe::read_tracks(tracks),
+                            pe::ZoneScoreParams{1.0, {0.6, 3.5, 1.3, 0, 0, 0}, false});
+        REQUIRE(m.directions.size() == 2);
+        return m.directions[0];  // early/in
+    };
+    const pe::DirectionScore without = in_of(base + ".a.jsonl"), with = in_of(base + ".b.jsonl");
+    CHECK(without.truth == 1);
+    CHECK(without.counted == 0);
+    CHECK(with.truth == 1);
+    CHECK(with.counted == 1);
+    CHECK(with.matched == 1);
+    const auto a = pe::read_tracks(base + ".a.jsonl"), b = pe::read_tracks(base + ".b.jsonl");
+    REQUIRE(a.size() == b.size());
+    for (size_t i = 0; i < a.size(); ++i) {
+        REQUIRE(a[i].tracks.size() == b[i].tracks.size());
+        for (size_t k = 0; k < a[i].tracks.size(); ++k) CHECK(a[i].tracks[k].x == b[i].tracks[k].x);
+    }
+}

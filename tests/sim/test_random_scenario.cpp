@@ -275,3 +275,45 @@ TEST_CASE("sim --random --model ouster: the same scene on the ouster model, real
     CHECK(striped > 0);
     CHECK(striped < persons / 4);
 }
+
+TEST_CASE("traffic doorways: the same place and sensor, walk-ins through the doorways",
+          "[sim][random]") {
+    // Over 60 seeds: the place, sensor and mount are the mixed scene's; in a place with a
+    // doorway every person appears in a corridor (outside the room) after the start, and about
+    // half walk out into a corridor again at the end; a place without one keeps the mixed
+    // persons.
+    sim::RandomOptions doorways;
+    doorways.traffic = sim::Traffic::Doorways;
+    int scenes = 0, persons = 0, leaving = 0;
+    for (uint64_t seed = 1; seed <= 60; ++seed) {
+        INFO("seed " << seed);
+        const sim::Scenario mixed = sim::random_scenario(seed);
+        const sim::Scenario doors = sim::random_scenario(seed, nullptr, doorways);
+        CHECK(sim::scenario_yaml(doors).find("room:") != std::string::npos);
+        CHECK(doors.room.size == mixed.room.size);
+        CHECK(doors.sensor.lidar_mode == mixed.sensor.lidar_mode);
+        CHECK(doors.sensor.position == mixed.sensor.position);
+        CHECK(doors.objects.size() == mixed.objects.size());
+        if (doors.room.doorways.empty()) {
+            CHECK(sim::scenario_yaml(doors) == sim::scenario_yaml(mixed));
+            continue;
+        }
+        ++scenes;
+        CHECK(doors.persons.size() >= 4);
+        for (const auto& p : doors.persons) {
+            const bool outside = p.start[0] < 0 || p.start[1] < 0 ||
+                                 p.start[0] > doors.room.size[0] || p.start[1] > doors.room.size[1];
+            CHECK(outside);
+            CHECK(p.appear > 0);
+            ++persons;
+            const auto& last = p.script.back();  // walks back out into a corridor
+            if (last.kind == sim::ActionKind::Walk) {
+                const auto& q = last.path.back();
+                leaving +=
+                    q[0] < 0 || q[1] < 0 || q[0] > doors.room.size[0] || q[1] > doors.room.size[1];
+            }
+        }
+    }
+    CHECK(scenes > 20);
+    CHECK(leaving > persons / 3);
+}

@@ -245,6 +245,42 @@ TEST_CASE("zones: a coasted crossing is dropped when the id is found again on it
     CHECK(out.count("out", "coasted") == 0);
 }
 
+// A person first seen (tentative) before the door line and the room's edge, confirmed after
+// both: the crossings made while tentative are counted at the confirmation with their own time
+// (late_s the wait), and the occupancy counts them only once confirmed. A tentative track that
+// never is confirmed counts nothing and leaves nothing behind.
+TEST_CASE("zones: crossings made while tentative count once the track is confirmed", "[zones]") {
+    Run r;
+    auto tentative = [](int64_t id, double x) {
+        pz::TrackPoint p{id, x, 1.5, 1.0, true};
+        p.tentative = true;
+        return p;
+    };
+    for (double x : {6.4, 6.2, 5.9, 5.6}) r.frame({tentative(1, x)});  // over the line, west
+    for (double x : {4.3, 4.0, 3.7}) r.frame({tentative(1, x)});       // into the room
+    CHECK(r.events.empty());
+    CHECK(pz::occupancy(r.state, 0) == 0);
+    r.frame({{1, 3.4, 1.5, 1.0, true}});  // confirmed
+    CHECK(r.count("in") == 1);            // the line: right (east) to left
+    CHECK(r.count("enter") == 1);         // crossed, not born
+    CHECK(r.state.total[1].entries == 1);
+    CHECK(r.state.total[0].entries == 1);
+    CHECK(pz::occupancy(r.state, 0) == 1);
+    for (const auto& e : r.events) {  // the frame of the crossing, not of the confirmation
+        CHECK(e.time_s + e.late_s == Approx(r.t));
+        CHECK(e.time_s == Approx(e.event == "in" ? 0.4 : 0.7));  // 5.6 past the line, 3.7 in
+    }
+
+    Run never;  // tentative across the line and into the room, then dropped: nobody
+    for (double x : {6.4, 6.0, 5.6, 4.3, 3.9}) never.frame({tentative(2, x)});
+    for (int i = 0; i < 30; ++i) never.frame({});
+    CHECK(never.events.empty());
+    CHECK(never.state.total[0].entries + never.state.total[1].entries == 0);
+    never.walk(2, {3.5, 1.5}, {3.0, 1.5}, 5);  // the id confirmed later, inside: born there
+    CHECK(never.count("enter", "born") == 1);
+    CHECK(never.state.total[0].entries == 0);
+}
+
 TEST_CASE("zones: exclude zones hide tracks born there for good, others while inside", "[zones]") {
     Run r;
     CHECK(pz::reported(r.set, r.state, {{1, 10.5, 0.5, 1, true}}) == std::vector<bool>{false});

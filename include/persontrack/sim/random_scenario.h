@@ -31,6 +31,12 @@ constexpr double kMinGroupGap = 0.5, kMaxGroupGap = 0.8;  // m between neighbour
 enum class PlaceKind { Office, Hall, Corridor, Lobby, ShopFloor, Warehouse };
 const char* to_string(PlaceKind kind);
 
+// Who the persons are: the usual mix, or (`sim --traffic doorways`) walk-ins through the
+// doorways, most leaving again, for counting at doorways (docs/zones.md). Places, sensors and
+// movers are drawn the same; Mixed scenes are byte-identical to those before the option.
+enum class Traffic { Mixed, Doorways };
+const char* to_string(Traffic traffic);
+
 // What was drawn, for the file's header comment and the benchmark's breakdowns.
 struct RandomFacts {
     uint64_t seed = 0;
@@ -38,6 +44,7 @@ struct RandomFacts {
     std::string model;  // "OS-1-32"
     bool wall_mount = true;
     int groups = 0, crossings = 0, walk_ins = 0, sits = 0, runners = 0, children = 0, standers = 0;
+    Traffic traffic = Traffic::Mixed;
 };
 
 // How a generated scene's sensor and clothes are drawn (issue 16). With SensorModel::Ouster the
@@ -46,6 +53,7 @@ struct RandomFacts {
 // paths stay those of the default scene of the same seed, whose bytes do not change.
 struct RandomOptions {
     SensorModel model = SensorModel::Ideal;
+    Traffic traffic = Traffic::Mixed;  // sim --traffic
 };
 
 Scenario random_scenario(uint64_t seed, RandomFacts* facts = nullptr,

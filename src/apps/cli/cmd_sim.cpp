@@ -23,7 +23,8 @@ struct SimOptions {
     std::optional<uint64_t> random;  // --random SEED: a generated scenario instead of a file
     std::string write_scenario;      // where the generated scenario's YAML goes
     std::string metadata;            // with --random: this sensor instead of a drawn built-in
-    std::optional<sim::SensorModel> model;  // with --random: sensor model (and its clothing)
+    std::optional<sim::SensorModel> model;       // with --random: sensor model (and its clothing)
+    sim::Traffic traffic = sim::Traffic::Mixed;  // --traffic
     int frames = -1;
     uint64_t seed = 1;
     bool quiet = false;
@@ -35,6 +36,7 @@ int random_scenario(const SimOptions& o, sim::Scenario& sc) {
     sim::RandomFacts facts;
     sim::RandomOptions options;
     options.model = o.model.value_or(sim::SensorModel::Ideal);
+    options.traffic = o.traffic;
     sim::Scenario drawn = sim::random_scenario(*o.random, &facts, options);
     if (!o.metadata.empty()) {  // the user's own sensor; everything else as the seed draws it
         try {
@@ -89,6 +91,10 @@ int run_sim(const SimOptions& o) {
         return report("sim", CliError(Problem::BadArgument, "",
                                       "--model goes with --random (a scenario file names its "
                                       "model in sensor.model)"));
+    if (o.traffic != sim::Traffic::Mixed && !o.random)
+        return report("sim", CliError(Problem::BadArgument, "",
+                                      "--traffic goes with --random (a scenario file lists its "
+                                      "persons)"));
     if (o.out.empty() && (!o.random || o.write_scenario.empty()))
         return report("sim", CliError(Problem::BadArgument, "",
                                       "--out is required (with --random, --write-scenario alone "
@@ -149,6 +155,12 @@ void add_sim(CLI::App& app, int& exit_code) {
             std::map<std::string, sim::SensorModel>{{"ideal", sim::SensorModel::Ideal},
                                                     {"ouster", sim::SensorModel::Ouster}},
             CLI::ignore_case));
+    const std::map<std::string, sim::Traffic> traffic{{"mixed", sim::Traffic::Mixed},
+                                                      {"doorways", sim::Traffic::Doorways}};
+    cmd->add_option("--traffic", o->traffic,
+                    "With --random: mixed (the usual behaviours) or doorways (4-10 persons "
+                    "walking in through the doorways, most leaving again; docs/zones.md)")
+        ->transform(CLI::CheckedTransformer(traffic, CLI::ignore_case));
     cmd->add_option("--out", o->out, "Output capture (pcap)");
     cmd->add_option("--truth", o->truth, "Per-frame truth, JSON lines");
     cmd->add_option("--meta-out", o->meta, "Sensor metadata JSON of the simulated sensor");
