@@ -117,14 +117,20 @@ P2 wander(People& g, PersonSpec& p, P2 pos, double t, double until, double v) {
     return pos;
 }
 
-// When the script's last walk ends, by the simulator's own timeline.
-double script_end(const Scenario& sc, const PersonSpec& p) {
+// When the script's last walk ends, by the simulator's own timeline. (The usual mix takes the
+// timeline's last segment, which lasts to the scene's end, so its leavers stay in the corridor;
+// kept so its scenes keep their bytes. `last_walk`: the end of the last walk itself.)
+double script_end(const Scenario& sc, const PersonSpec& p, bool last_walk = false) {
     Scenario one = sc;
     one.persons = {p};
     one.props.clear();
     const Timeline tl = build_timeline(one);
-    return tl.persons.empty() || tl.persons[0].segments.empty() ? p.appear
-                                                                : tl.persons[0].segments.back().t1;
+    if (tl.persons.empty() || tl.persons[0].segments.empty()) return p.appear;
+    const auto& segs = tl.persons[0].segments;
+    if (last_walk)
+        for (auto it = segs.rbegin(); it != segs.rend(); ++it)
+            if (it->kind == ActionKind::Walk) return it->t1;
+    return segs.back().t1;
 }
 
 P2 beyond(const Scenario& sc, const Doorway& dw, double off) {  // off < 0: inside the room
@@ -181,9 +187,9 @@ void sitter(People& g) {
     g.sc.persons.push_back(p);
 }
 
-// Appears in the corridor behind a doorway, walks in; `leave` of them (half in the usual mix)
-// leave through a doorway.
-void walk_in(People& g, double leave_chance = 0.5) {
+// Appears in the corridor behind a doorway, walks in; `leave_chance` of them (half in the usual
+// mix) leave through a doorway (`vanish_out`: and are gone once out of it).
+void walk_in(People& g, double leave_chance = 0.5, bool vanish_out = false) {
     const auto& doors = g.sc.room.doorways;
     if (doors.empty()) return wanderer(g);
     Draw& d = g.d;
@@ -207,7 +213,7 @@ void walk_in(People& g, double leave_chance = 0.5) {
         if (g.space.segment_free(last, oi)) {
             p.script.push_back(
                 walk({{Draw::r3(oi[0]), Draw::r3(oi[1])}, {Draw::r3(oo[0]), Draw::r3(oo[1])}}, v));
-            const double end = script_end(g.sc, p);
+            const double end = script_end(g.sc, p, vanish_out);
             if (end < g.T - 0.5) p.vanish = Draw::r3(end + 0.3);
         }
     }
@@ -303,7 +309,7 @@ void draw_persons(Draw& d, Scenario& sc, const FreeSpace& space, RandomFacts& fa
     const int n = std::min(cap, kMinPersons + int(u * (kMaxPersons - kMinPersons + 1)));
     if (doorways) {  // 4-10 walk-ins, 80 % of them leaving again: traffic through the doorways
         const int walkers = std::clamp(n, 4, 10);
-        for (int k = 0; k < walkers; ++k) walk_in(g, 0.8);
+        for (int k = 0; k < walkers; ++k) walk_in(g, 0.8, true);
         return;
     }
     if (sc.duration >= kLongDuration) stander(g, 40);  // the long stander of a long scene

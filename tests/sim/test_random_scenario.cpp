@@ -280,11 +280,11 @@ TEST_CASE("traffic doorways: the same place and sensor, walk-ins through the doo
           "[sim][random]") {
     // Over 60 seeds: the place, sensor and mount are the mixed scene's; in a place with a
     // doorway every person appears in a corridor (outside the room) after the start, and about
-    // half walk out into a corridor again at the end; a place without one keeps the mixed
-    // persons.
+    // half walk out into a corridor again at the end (and vanish there when the scene goes on);
+    // a place without one keeps the mixed persons.
     sim::RandomOptions doorways;
     doorways.traffic = sim::Traffic::Doorways;
-    int scenes = 0, persons = 0, leaving = 0;
+    int scenes = 0, persons = 0, leaving = 0, gone = 0;
     for (uint64_t seed = 1; seed <= 60; ++seed) {
         INFO("seed " << seed);
         const sim::Scenario mixed = sim::random_scenario(seed);
@@ -306,6 +306,7 @@ TEST_CASE("traffic doorways: the same place and sensor, walk-ins through the doo
             CHECK(outside);
             CHECK(p.appear > 0);
             ++persons;
+            gone += p.vanish < doors.duration;   // out of the scene once out of the room
             const auto& last = p.script.back();  // walks back out into a corridor
             if (last.kind == sim::ActionKind::Walk) {
                 const auto& q = last.path.back();
@@ -316,4 +317,6 @@ TEST_CASE("traffic doorways: the same place and sensor, walk-ins through the doo
     }
     CHECK(scenes > 20);
     CHECK(leaving > persons / 3);
+    CHECK(gone > 0);
+    CHECK(gone <= leaving);
 }
