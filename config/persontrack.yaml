@@ -135,8 +135,9 @@ pipeline:
     # The radius of hold_unmoved_new_tracks (m; 0 <= x <= 1000)
     # hold_unmoved_radius: 0.2
     # On a levelled view (a tilted sensor) a floor voxel makes static only the points within
-    # this height of its centre, not its whole radius_factor * r sphere, which swallowed the
-    # lower legs of persons seen from above. 0 = the sphere (m; 0 <= x <= 1000)
+    # this height of its centre (or of its own farthest point), not its whole radius_factor * r
+    # sphere, which swallowed the lower legs of persons. 0 = sphere (m; 0 <= x <= 1000; paper:
+    # 0.0)
     # floor_cover_m: 0.1
   segmentation:
     # Added to w_D (eq. 4.1) so voxels separated by one beam gap link (m; 0 <= x <= 1000)

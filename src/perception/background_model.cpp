@@ -8,6 +8,10 @@
 
 namespace persontrack::perception {
 
+namespace {
+constexpr float kSlabMargin = 0.02f;  // m beyond a floor voxel's own points: range noise
+}  // namespace
+
 void BackgroundModel::clear() {
     voxels_.clear();
     slots_.clear();
@@ -45,6 +49,10 @@ void BackgroundModel::add(const ScanPoints& scan, const ScanGeometry& geom, cons
         b.ground = v.ground;
         for (int k = 0; k < v.count; ++k) {
             const int p = set.members[size_t(v.first + k)];
+            // In the cover's terms (range along the unit ray, no beam origin offset), so that
+            // every point the voxel was made of lies in its slab.
+            const float ray_z = scan.range_m[p] * scan.dir_z[p];
+            b.z_reach = std::max(b.z_reach, std::fabs(ray_z - v.centre.z()));
             if (owner_[p] >= 0) continue;  // keep the first surface seen on a pixel
             owner_[p] = id;
             owner_range_[p] = scan.range_m[p];
@@ -67,11 +75,14 @@ void BackgroundModel::add(const ScanPoints& scan, const ScanGeometry& geom, cons
 void BackgroundModel::cover(const ScanGeometry& geom, size_t i, float rho,
                             const std::vector<uint8_t>* mark) {
     const BackgroundVoxel& b = voxels_[i];
-    const bool slab = b.ground && geom.levelled && floor_cover_ > 0;
+    // A floor voxel's sphere would swallow the lower rho of every person standing on it (at
+    // 10-12 m most of a sparse person's legs); its slab still holds every point it was made of.
+    const float band = std::max(floor_cover_, b.z_reach + kSlabMargin);
+    const bool slab = b.ground && geom.levelled && floor_cover_ > 0 && band < rho;
     CoverVoxel v;
     v.centre = b.centre;
     v.seed = seeds_[i];
-    v.slab_band = slab ? std::max(floor_cover_, rho) : 0.f;  // never less than the sphere
+    v.slab_band = slab ? band : 0.f;
     cover_voxel(geom, {dir_x_.data(), dir_y_.data(), dir_z_.data()}, v, rho,
                 mark ? mark->data() : nullptr, slots_.data());
 }

@@ -33,6 +33,7 @@ PipelineParams preset_params(const std::string& name) {
     p.background.absorb_unmoved_track_s = 0;
     p.background.absorb_startup_unmoved_s = 0;
     p.background.hold_unmoved_new_tracks = false;
+    p.background.floor_cover_m = 0;  // Alg. 2: every background voxel covers its sphere
     p.classifier.normals_rotation_invariant = false;
     p.classifier.min_height = 0.5f;
     p.classifier.max_floor_gap = 0.f;

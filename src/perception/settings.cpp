@@ -90,8 +90,8 @@ const std::vector<Setting> kSettings = {
               "The radius of hold_unmoved_new_tracks"),
     PT_NUMBER(background.floor_cover_m, 0, kMax, "m",
               "On a levelled view (a tilted sensor) a floor voxel makes static only the points "
-              "within this height of its centre, not its whole radius_factor * r sphere, which "
-              "swallowed the lower legs of persons seen from above. 0 = the sphere"),
+              "within this height of its centre (or of its own farthest point), not its whole "
+              "radius_factor * r sphere, which swallowed the lower legs of persons. 0 = sphere"),
 
     PT_NUMBER(segmentation.link_margin, 0, kMax, "m",
               "Added to w_D (eq. 4.1) so voxels separated by one beam gap link"),

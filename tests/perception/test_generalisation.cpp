@@ -5,10 +5,12 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "persontrack/perception/classifier.h"
 #include "persontrack/perception/pipeline.h"
 #include "persontrack/perception/point_lut.h"
+#include "persontrack/sim/random_scenario.h"
 #include "persontrack/sim/sensor_motion.h"
 #include "persontrack/sim/simulator.h"
 #include "support/paths.h"
@@ -28,9 +30,11 @@ struct SceneRun {
     perception::FrameResult result;
 
     SceneRun(const std::string& name, perception::PipelineParams p)
-        : sim(sim::load_scenario(
-                  (pt_test::source_dir() / "tests" / "scenarios" / (name + ".yaml")).string()),
-              1),
+        : SceneRun(sim::load_scenario(
+                       (pt_test::source_dir() / "tests" / "scenarios" / (name + ".yaml")).string()),
+                   p) {}
+    SceneRun(sim::Scenario scenario, perception::PipelineParams p)
+        : sim(std::move(scenario), 1),
           lut(perception::make_point_lut(sim.info())),
           pipe((p.frame_period_s = float(sim.frame_period_s()), p)) {}
 
@@ -53,11 +57,11 @@ struct SceneRun {
         return o.state == perception::TrackState::Confirmed;
     }
 
-    // Visible truth persons (within max_range m) this frame, and how many of them a confirmed
-    // track matches.
-    void recall(int& visible, int& matched, double max_range = 1e9) const {
+    // Visible truth persons (within max_range m; only `id` when given) this frame, and how many
+    // of them a confirmed track matches.
+    void recall(int& visible, int& matched, double max_range = 1e9, int id = 0) const {
         for (const sim::ObjectTruth& t : frame.truth.persons) {
-            if (!t.visible || std::hypot(t.x, t.y) > max_range) continue;
+            if (!t.visible || std::hypot(t.x, t.y) > max_range || (id && t.id != id)) continue;
             ++visible;
             for (const perception::TrackOutput& o : result.tracks)
                 if (confirmed(o) && std::hypot(o.x - t.x, o.y - t.y) <= 0.5) {
@@ -138,6 +142,31 @@ TEST_CASE("narrow view: persons cut to their upper body by the view of an OS2-12
     CHECK(double(near_matched) / near_visible >= 0.95);
     CHECK(double(matched) / visible >= 0.96);
     CHECK(false_tracks <= 10);
+}
+
+TEST_CASE("persons seen from a tilted sensor keep the legs a floor voxel's sphere took",
+          "[perception][generalisation][sim]") {
+    // Generated scene `persontrack sim --random 2` (tuning half): an OS0-32 2.48 m high in a
+    // hall, pitched 14 degrees (levelled). A floor voxel's 0.4 m background sphere makes the
+    // lower 0.4 m of a person static: person 4, walking 5-9 m away after 20 s, is then never a
+    // person (0 of its 69 visible frames with background.floor_cover_m 0, the sphere). The
+    // floor slab holding only the voxel's own points keeps the legs moving.
+    auto run_scene = [](float floor_cover_m) {
+        auto p = perception::preset_params("default");
+        p.background.floor_cover_m = floor_cover_m;
+        SceneRun run(sim::random_scenario(2), p);
+        REQUIRE(run.sim.frame_period_s() == Approx(0.05));
+        int visible = 0, matched = 0;
+        for (int i = 0; i < 560; ++i) {
+            run.step(i);
+            if (i >= 400) run.recall(visible, matched, 1e9, 4);
+        }
+        INFO("floor_cover_m " << floor_cover_m << ": " << matched << " of " << visible);
+        CHECK(visible >= 60);
+        return visible ? double(matched) / visible : 0.0;
+    };
+    CHECK(run_scene(0.f) < 0.1);  // the sphere: what the slab fixes
+    CHECK(run_scene(perception::BackgroundParams{}.floor_cover_m) >= 0.35);
 }
 
 TEST_CASE("the clipped-height rule asks for the band the view shows at the object's range",

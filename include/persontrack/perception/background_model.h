@@ -23,6 +23,7 @@ struct BackgroundVoxel {
     Eigen::Vector3f centre{0, 0, 0};
     int pixels = 0;       // member pixels owned at creation (for see-through checks)
     bool ground = false;  // a floor voxel: on a levelled view it covers a thin slab only
+    float z_reach = 0;    // m, farthest member point from the centre in height (floor voxels)
     bool retired = false;
 };
 

@@ -91,8 +91,8 @@ struct BackgroundParams {
     bool hold_unmoved_new_tracks = true;
     float hold_unmoved_radius = 0.2f;  // m
     // On a levelled view (a tilted sensor, issue 14) a floor voxel makes static only the points
-    // within this height of its centre, not its whole radius_factor * r sphere: looking down,
-    // that sphere swallowed the lower 0.4 m of every person standing on the floor. 0 = sphere.
+    // within this height of its centre (or of its own farthest point), not its whole
+    // radius_factor * r sphere: that swallowed the lower 0.4 m of persons on the floor. 0 = sphere.
     float floor_cover_m = 0.1f;
 };
 
