@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "persontrack/perception/view_compare.h"
+
 namespace persontrack::perception {
 
 namespace {
@@ -64,36 +66,21 @@ void ViewMotion::add_imu(const ImuReading& r) {
         for (int k = 0; k < 3; ++k) bias_[k] += (r.gyro_dps[k] - bias_[k]) * dt / kBiasS;
 }
 
-bool ViewMotion::changed(float a, float b) const {
-    return std::abs(a - b) > p_.tolerance_m + p_.tolerance_rel * std::max(a, b);
-}
-
+// Also sets prev_ to this scan.
 ViewMotion::Shares ViewMotion::compare(const std::vector<float>& range) {
-    int vs_ref = 0, n_ref = 0, vs_prev = 0, n_prev = 0;
-    for (size_t i = 0; i < range.size(); ++i) {
-        const float r = range[i];
-        if (r <= 0) {
-            steady_[i] = 0;
-            continue;
-        }
-        const bool step = prev_[i] > 0 && changed(r, prev_[i]);
-        n_prev += prev_[i] > 0;
-        vs_prev += step;
-        const bool off = ref_[i] <= 0 || changed(r, ref_[i]);
-        n_ref += ref_[i] > 0;
-        vs_ref += ref_[i] > 0 && off;
-        // The scene itself changed here (a chair moved, a person left): once steady it is the
-        // reference. Not while the view moves, whose reference is kept for the comparison.
-        steady_[i] = off && !step && !moving_ ? uint16_t(steady_[i] + 1) : uint16_t(0);
-        if (steady_[i] >= p_.absorb_scans) {
-            ref_[i] = r;
-            steady_[i] = 0;
-        }
-    }
+    ViewCompareParams cp;
+    cp.tolerance_m = p_.tolerance_m;
+    cp.tolerance_rel = p_.tolerance_rel;
+    cp.absorb_scans = p_.absorb_scans;
+    // The scene itself changed where a pixel is steady off the reference (a chair moved, a
+    // person left): it joins the reference. Not while the view moves, whose reference is kept.
+    cp.moving = moving_;
+    const ViewCompareCounts c =
+        compare_views(range.data(), ref_.data(), prev_.data(), steady_.data(), range.size(), cp);
     Shares s;
-    s.known = n_ref >= p_.min_compared && n_prev >= p_.min_compared;
-    s.ref = n_ref > 0 ? float(vs_ref) / float(n_ref) : 0.f;
-    s.step = n_prev > 0 ? float(vs_prev) / float(n_prev) : 0.f;
+    s.known = c.n_ref >= p_.min_compared && c.n_prev >= p_.min_compared;
+    s.ref = c.n_ref > 0 ? float(c.vs_ref) / float(c.n_ref) : 0.f;
+    s.step = c.n_prev > 0 ? float(c.vs_prev) / float(c.n_prev) : 0.f;
     return s;
 }
 
@@ -132,7 +119,6 @@ ViewMotionResult ViewMotion::update(const std::vector<float>& range) {
             std::fill(steady_.begin(), steady_.end(), uint16_t(0));
         }
     }
-    prev_ = range;
     out.moving = moving_;
     out.moves = moves_;
     return out;

@@ -73,7 +73,6 @@ private:
         bool known = false;  // enough pixels compared
     };
     Shares compare(const std::vector<float>& range_m);
-    bool changed(float a, float b) const;
 
     ViewMotionParams p_;
     std::vector<float> ref_, prev_;
