@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 
 #include "persontrack/numeric.h"
 #include "persontrack/perception/background_model.h"
@@ -38,6 +39,13 @@ public:
 private:
     std::chrono::steady_clock::time_point t_ = std::chrono::steady_clock::now();
 };
+
+// This thread's CPU time (ms): the creation's cost apart from waiting for a core.
+double thread_cpu_ms() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
 
 bool has_image(const ScanPoints& scan) {
     const size_t n = size_t(scan.w) * scan.h;
@@ -131,6 +139,7 @@ struct Pipeline::Impl {
     // the background model built from it.
     Detection detect_whole_scan(const ScanPoints& scan, FrameResult& out) {
         Stopwatch all, stage;
+        const double cpu0 = thread_cpu_ms();
         if (!raw_voxelized || scene.tilt.applied)
             voxelize(scan, scene.geom, params.voxel, nullptr, scratch, voxels);
         raw_voxelized = false;
@@ -148,6 +157,7 @@ struct Pipeline::Impl {
         out.timings.classification = stage.lap();
         background.create(scan, scene.geom, voxels, objects);
         out.timings.background_build = all.lap();
+        out.timings.background_build_cpu = thread_cpu_ms() - cpu0;
         out.objects = int(objects.size());
         out.persons = persons_in(objects);
         return {MovingPoints{}, voxels, std::move(objects)};

@@ -37,7 +37,8 @@ struct Tilt {
 struct StageTimings {  // milliseconds
     double voxelize = 0, background = 0, segmentation = 0, classification = 0, tracking = 0,
            total = 0;
-    double background_build = 0;  // model creation/calibration work in this scan (0 afterwards)
+    double background_build = 0;      // model creation/calibration work in this scan (0 afterwards)
+    double background_build_cpu = 0;  // the creation's CPU time on its thread (first scan only)
 };
 
 // Per-pixel label of the debug output (destaggered image order).

@@ -2,7 +2,9 @@
 // optionally against the PCL baseline on the same full scans.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -31,6 +33,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// This thread's CPU time (ms): on a shared machine the wall time includes waiting for a core.
+double thread_cpu_ms() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
 }
 
 struct BenchCliOptions {
@@ -124,6 +133,9 @@ int feed_pcap(const BenchCliOptions& c, float& period, const ScanSink& each) {
 struct BenchStats {
     Series decode, voxelize, background, segmentation, classification, tracking, total, base;
     double creation_ms = 0, calibration_ms = 0, wall_ms = 0;
+    // The whole first scan through the pipeline (view reference, floor tilt search, geometry,
+    // creation), wall and this thread's CPU time.
+    double first_scan_ms = 0, first_scan_cpu_ms = 0;
     perception::StageTimings creation;  // the first scan's stages, which creation_ms includes
     int frames = 0, w = 0, h = 0;
 
@@ -162,7 +174,14 @@ BenchStats measure(const BenchCliOptions& c, perception::PipelineParams params, 
         }
         b.w = s.w;
         b.h = s.h;
+        const bool first = b.frames == 0;
+        const double cpu0 = thread_cpu_ms();
+        const auto t0 = Clock::now();
         b.add(pipe->process(s), decode_ms);
+        if (first) {
+            b.first_scan_ms = ms_since(t0);
+            b.first_scan_cpu_ms = thread_cpu_ms() - cpu0;
+        }
         if (c.baseline) {
             const auto t0 = Clock::now();
             perception::run_pcl_baseline(s);
@@ -208,6 +227,9 @@ void print_json(const BenchCliOptions& c, const BenchStats& b) {
     j["median_ms"] = b.total.median();
     j["p99_ms"] = b.total.p99();
     j["background_ms"] = b.creation_ms;
+    j["background_cpu_ms"] = b.creation.background_build_cpu;
+    j["first_scan_ms"] = b.first_scan_ms;
+    j["first_scan_cpu_ms"] = b.first_scan_cpu_ms;
     j["creation_stages_ms"] = {{"voxelize", b.creation.voxelize},
                                {"segmentation", b.creation.segmentation},
                                {"classification", b.creation.classification},
@@ -231,12 +253,14 @@ void print_table(const BenchCliOptions& c, const BenchStats& b) {
     for (const auto& r : stage_rows(b))
         std::printf("  %-16s %10.3f %10.3f\n", r.name, r.s->median(), r.s->p99());
     std::printf("  %-16s %10.3f %10.3f\n", "pipeline", b.total.median(), b.total.p99());
-    std::printf("  background creation %.2f ms (first scan), calibration %.2f ms\n", b.creation_ms,
-                b.calibration_ms);
+    std::printf("  background creation %.2f ms (first scan; %.2f ms CPU), calibration %.2f ms\n",
+                b.creation_ms, b.creation.background_build_cpu, b.calibration_ms);
     std::printf(
         "    of which voxelize %.2f, segmentation %.2f, classification %.2f, model %.2f ms\n",
         b.creation.voxelize, b.creation.segmentation, b.creation.classification,
         creation_model_ms(b));
+    std::printf("  first scan %.2f ms wall, %.2f ms CPU (creation, floor tilt search, geometry)\n",
+                b.first_scan_ms, b.first_scan_cpu_ms);
     std::printf("  %.1f frames/s over the whole input (decode + pipeline)\n", b.fps());
     if (c.baseline)
         std::printf(
