@@ -5,6 +5,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "persontrack/numeric.h"
 #include "persontrack/perception/frame_result.h"
@@ -39,24 +41,61 @@ Eigen::Vector3f up_of(float pitch_deg, float roll_deg) {
     return {-std::sin(p), std::sin(r) * std::cos(p), std::cos(r) * std::cos(p)};
 }
 
+// The samples' coordinates apart, for floor_score's lanes; every sample weighs the same.
+struct SampleSet {
+    std::vector<Sample> s;
+    std::vector<float> x, y, z;
+    float w = 1;
+};
+
+typedef float Lanes __attribute__((vector_size(16)));  // gcc/clang vector extension
+typedef int32_t Mask __attribute__((vector_size(16)));
+constexpr size_t kLanes = 4;
+constexpr int kBins = 500;  // of the floor search: 20 m below the sensor
+
+Lanes load_lanes(const float* p) {
+    Lanes v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+
 // Points in the most populated 2-bin height band below the sensor when "up" is u: the floor
-// gathers into one band only at the right tilt (a wrong one smears it over the room).
-float floor_score(const std::vector<Sample>& s, const Eigen::Vector3f& u, float* height) {
-    constexpr int kBins = 500;  // 20 m below the sensor
-    float hist[kBins] = {};
-    for (const Sample& v : s) {
-        const float h = -u.dot(v.m);  // depth below the sensor
-        if (h < kFloorMinHeight) continue;
-        const int b = int(h / kBin);
-        if (b < kBins) hist[b] += v.w;
+// gathers into one band only at the right tilt (a wrong one smears it over the room). Bins count
+// samples: whole numbers times the one weight are the floats the weights summed to before.
+float floor_score(const SampleSet& s, const Eigen::Vector3f& u, float* height) {
+    // Eight histograms (lanes times odd and even steps), so that a run of samples in one bin is
+    // no long chain of increments through memory; what is above the floor band or beyond goes
+    // to one of eight spare bins for the same reason. At most kMaxVoxels samples: 16 bits do.
+    constexpr int kHists = 2 * int(kLanes), kSpare = 8;
+    uint16_t hists[kHists][kBins + kSpare] = {};
+    const float ux = u.x(), uy = u.y(), uz = u.z();
+    const size_t n = s.x.size();
+    size_t i = 0;
+    for (int step = 0; i + kLanes <= n; i += kLanes, ++step) {
+        // Depth below the sensor, -u.dot(m) in Eigen's order (x + (y + z)).
+        const Lanes h =
+            -(load_lanes(&s.x[i]) * ux + (load_lanes(&s.y[i]) * uy + load_lanes(&s.z[i]) * uz));
+        const Mask b = __builtin_convertvector(h / kBin, Mask);  // truncated, as int(h / kBin)
+        const Mask in = ~(h < kFloorMinHeight) & (b >= 0) & (b < kBins);
+        const Mask bin = (b & in) | ((kBins + (step & (kSpare - 1))) & ~in);
+        uint16_t(*hist)[kBins + kSpare] = hists + (step & 1) * kLanes;
+        for (size_t k = 0; k < kLanes; ++k) ++hist[k][bin[k]];
     }
-    float best = 0;
+    for (; i < n; ++i) {
+        const float h = -(s.x[i] * ux + (s.y[i] * uy + s.z[i] * uz));
+        const int b = int(h / kBin);
+        if (!(h < kFloorMinHeight) && b < kBins) ++hists[0][b];
+    }
+    int hist[kBins] = {};
+    for (int k = 0; k < kHists; ++k)
+        for (int b = 0; b < kBins; ++b) hist[b] += hists[k][b];
+    int best = 0;
     for (int b = 0; b + 1 < kBins; ++b)
         if (hist[b] + hist[b + 1] > best) {
             best = hist[b] + hist[b + 1];
             if (height) *height = (b + 1) * kBin;
         }
-    return best;
+    return float(best) * s.w;
 }
 
 struct GridBest {
@@ -65,7 +104,7 @@ struct GridBest {
 };
 
 // The best (pitch, roll) on a grid of `step` degrees within `half` degrees of (p0, r0).
-GridBest search(const std::vector<Sample>& s, float half, float step, float p0, float r0) {
+GridBest search(const SampleSet& s, float half, float step, float p0, float r0) {
     const int n = int(std::lround(half / step));
     std::vector<float> score(size_t(2 * n + 1) * size_t(2 * n + 1));
     GridBest b;
@@ -150,16 +189,21 @@ bool GravityEstimator::up(const LevelParams& p, Eigen::Vector3f& out) const {
 }
 
 bool floor_up(const VoxelSet& voxels, Eigen::Vector3f& out) {
-    std::vector<Sample> s;
+    SampleSet s;
     const size_t n = voxels.voxels.size();
     const size_t stride = std::max<size_t>(1, (n + kMaxVoxels - 1) / kMaxVoxels);
+    s.w = float(stride);  // by area: far floor counts
     for (size_t i = 0; i < n; i += stride) {
         const SuperVoxel& v = voxels.voxels[i];
-        if (v.count >= 2) s.push_back({v.mean, float(stride)});  // by area: far floor counts
+        if (v.count < 2) continue;
+        s.s.push_back({v.mean, s.w});
+        s.x.push_back(v.mean.x());
+        s.y.push_back(v.mean.y());
+        s.z.push_back(v.mean.z());
     }
-    if (s.empty()) return false;
+    if (s.s.empty()) return false;
     float total = 0, h = 0;
-    for (const Sample& v : s) total += v.w;
+    for (const Sample& v : s.s) total += v.w;
     // Coarse, then finer around the best. A floor gathers into one band at one tilt only; a
     // view with little floor (a level sensor low in an office) has no such peak: no estimate.
     const GridBest coarse = search(s, kFloorMaxTiltDeg, 1.f, 0.f, 0.f);
@@ -169,7 +213,7 @@ bool floor_up(const VoxelSet& voxels, Eigen::Vector3f& out) {
     Eigen::Vector3f u = up_of(fine.pitch, fine.roll);
     if (floor_score(s, u, &h) < kMinFloorPoints) return false;
     for (int k = 0; k < 2; ++k)
-        if (!fit_floor(s, u, h)) return false;
+        if (!fit_floor(s.s, u, h)) return false;
     out = u;
     return true;
 }

@@ -1,7 +1,8 @@
 // Background model creation (the first scan, thesis 4.2.1) at 32x1024 and 128x2048: the whole
 // first scan through the pipeline, and the model's per-pixel cover of every voxel of that scan
 // with the kernel now (background_cover.h) against the previous one (tests/support) in the same
-// process. CPU time, so that other jobs on the machine matter less.
+// process; the floor-tilt search now against the previous one. CPU time, so that other jobs on
+// the machine matter less.
 //
 //   build/bench_background --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -12,7 +13,9 @@
 #include <vector>
 
 #include "../support/previous_background_cover.h"
+#include "../support/previous_floor_up.h"
 #include "persontrack/perception/background_cover.h"
+#include "persontrack/perception/level_frame.h"
 #include "persontrack/perception/params.h"
 #include "persontrack/perception/pipeline.h"
 #include "persontrack/perception/point_lut.h"
@@ -92,6 +95,21 @@ void BM_CoverPrevious(benchmark::State& state) {
     }
 }
 
+// The floor-tilt search of the first scan (level_frame.h), now and before.
+void BM_FloorNow(benchmark::State& state) {
+    const Scene& s = scene(int(state.range(0)));
+    Eigen::Vector3f up;
+    for (auto _ : state) benchmark::DoNotOptimize(floor_up(s.voxels, up));
+}
+
+void BM_FloorPrevious(benchmark::State& state) {
+    const Scene& s = scene(int(state.range(0)));
+    Eigen::Vector3f up;
+    for (auto _ : state) benchmark::DoNotOptimize(pt_previous::floor::floor_up(s.voxels, up));
+}
+
+BENCHMARK(BM_FloorPrevious)->Arg(32)->Arg(128)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FloorNow)->Arg(32)->Arg(128)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CoverPrevious)->Arg(32)->Arg(128)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CoverNow)->Arg(32)->Arg(128)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FirstScan)->Arg(32)->Arg(128)->Unit(benchmark::kMillisecond);
