@@ -71,13 +71,13 @@ ScanGeometry make_scan_geometry(const ScanPoints& scan) {
     if (scan.w <= 0 || scan.h <= 0 || scan.dir_z.size() != size_t(scan.w) * scan.h) return g;
     const int w = scan.w;
     g.altitude.resize(scan.h);
+    std::vector<float> a(w);
     for (int r = 0; r < scan.h; ++r) {
-        // The median over columns is robust to a few odd pixels.
-        std::vector<float> a(w);
-        for (int c = 0; c < w; ++c)
-            a[c] = std::asin(std::clamp(scan.dir_z[size_t(r) * w + c], -1.f, 1.f));
+        // The median over columns is robust to a few odd pixels. asin never decreases, so the
+        // median's asin is the median of the asins: one asin a row, not one a pixel.
+        for (int c = 0; c < w; ++c) a[c] = std::clamp(scan.dir_z[size_t(r) * w + c], -1.f, 1.f);
         std::nth_element(a.begin(), a.begin() + w / 2, a.end());
-        g.altitude[r] = a[w / 2];
+        g.altitude[r] = std::asin(a[w / 2]);
     }
     for (int r = 1; r < scan.h; ++r)
         g.max_row_step = std::max(g.max_row_step, std::fabs(g.altitude[r] - g.altitude[r - 1]));
