@@ -211,7 +211,7 @@ TEST_CASE("mqtts: TLS with a CA made here - a wrong CA is refused and counted", 
         " && printf 'subjectAltName=IP:127.0.0.1\\n' > san.ext"
         " && openssl x509 -req -in server.csr -CA ca.crt -CAkey ca.key -CAcreateserial -days 2"
         " -extfile san.ext -out server.crt";
-    REQUIRE(std::system(("(" + mk + ") >openssl.log 2>&1").c_str()) == 0);
+    REQUIRE(std::system(("(" + mk + ") >" + d + "/openssl.log 2>&1").c_str()) == 0);
     const int tls_port = pt_test::free_tcp_port();
     Broker broker(dir, "listener " + std::to_string(tls_port) + " 127.0.0.1\ncafile " + d +
                            "/ca.crt\ncertfile " + d + "/server.crt\nkeyfile " + d +
