@@ -120,8 +120,13 @@ async function checkPanZoom(page) {
   const panned = await page.evaluate(() => ({...view}));
   check(Math.hypot(panned.cx - zoomed.cx, panned.cy - zoomed.cy) > 0.1, "a drag pans the view");
   await page.click("#fit");
-  const fitted = await page.evaluate(() => view.scale);
-  check(Math.abs(fitted - before.scale) < 0.05 * before.scale, "fit returns to the room");
+  // Fit works on the newest frame, whose 99 % extent differs a little from the first one's (a
+  // loaded machine may skip frames), so the check allows 15 %: the zoom above was 1.5x or more.
+  const fitted = await page.evaluate(() => ({...view}));
+  check(Math.abs(fitted.scale - before.scale) < 0.15 * before.scale &&
+            Math.hypot(fitted.cx - before.cx, fitted.cy - before.cy) < 1,
+        `fit returns to the room: ${fitted.scale.toFixed(1)} px/m (first fit ` +
+            `${before.scale.toFixed(1)}), centre ${fitted.cx.toFixed(2)}, ${fitted.cy.toFixed(2)} m`);
 }
 
 // Draws a triangle, takes the YAML and has persontrackd --check-config load it as a zones file.
