@@ -9,6 +9,8 @@
 #include <xmmintrin.h>
 #endif
 
+#include "persontrack/perception/lanes.h"
+
 namespace persontrack::perception {
 
 namespace {
@@ -61,18 +63,10 @@ struct RunKernel {
 
 constexpr size_t kBlock = 256;  // pixels whose distances from the centre are computed at once
 
-// Four lanes of gcc/clang's vector extension (SSE2 on x86-64, NEON on arm64): element-wise
-// IEEE operations, the same floats as the scalar code.
-typedef float Lanes __attribute__((vector_size(16)));
-constexpr size_t kLanes = 4;
-
-inline Lanes load_lanes(const float* p) {
-    Lanes v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-}
-
-inline void store_lanes(float* p, const Lanes& v) { std::memcpy(p, &v, sizeof v); }
+using lanes::kLanes;
+using lanes::Lanes;
+using lanes::load_lanes;
+using lanes::store_lanes;
 
 // sqrt of each lane (NaN where negative: those rays miss the sphere and are not read).
 inline Lanes sqrt_lanes(Lanes v) {

@@ -10,6 +10,7 @@
 
 #include "persontrack/numeric.h"
 #include "persontrack/perception/frame_result.h"
+#include "persontrack/perception/lanes.h"
 #include "persontrack/perception/supervoxel.h"
 
 namespace persontrack::perception {
@@ -48,16 +49,11 @@ struct SampleSet {
     float w = 1;
 };
 
-typedef float Lanes __attribute__((vector_size(16)));  // gcc/clang vector extension
-typedef int32_t Mask __attribute__((vector_size(16)));
-constexpr size_t kLanes = 4;
+using lanes::kLanes;
+using lanes::Lanes;
+using lanes::load_lanes;
+using lanes::Mask;
 constexpr int kBins = 500;  // of the floor search: 20 m below the sensor
-
-Lanes load_lanes(const float* p) {
-    Lanes v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-}
 
 // Points in the most populated 2-bin height band below the sensor when "up" is u: the floor
 // gathers into one band only at the right tilt (a wrong one smears it over the room). Bins count

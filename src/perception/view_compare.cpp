@@ -11,26 +11,18 @@
 #include <emmintrin.h>
 #endif
 
+#include "persontrack/perception/lanes.h"
+
 namespace persontrack::perception {
 
 namespace {
 
-typedef float Lanes __attribute__((vector_size(16)));
-typedef int32_t Mask __attribute__((vector_size(16)));    // -1 where true, as comparisons give
+using lanes::kLanes;
+using lanes::Lanes;
+using lanes::load;
+using lanes::Mask;
+using lanes::store;
 typedef uint16_t Steady __attribute__((vector_size(8)));  // four steady counters
-constexpr size_t kLanes = 4;
-
-template <typename V, typename T>
-V load(const T* p) {
-    V v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-}
-
-template <typename V, typename T>
-void store(T* p, const V& v) {
-    std::memcpy(p, &v, sizeof v);
-}
 
 bool any(Mask m) {
 #if defined(__SSE2__)
