@@ -375,5 +375,6 @@ void Pipeline::reset() {
     impl_->view_motion.reset();
     impl_->gravity.reset();
 }
+float Pipeline::floor_z() const { return impl_->scene.floor_z; }
 
 }  // namespace persontrack::perception

@@ -36,6 +36,29 @@ void for_window(const ScanPoints& scan, const ScanGeometry& geom, int seed, floa
     }
 }
 
+// The floor histogram's bins: 5 cm from 6 m below the sensor to 0.3 m below it.
+constexpr float kFloorBin = 0.05f, kFloorLow = -6.f, kFloorHigh = -0.3f;
+
+// Points favour what is near (returns per square metre fall with the range squared, more so at
+// grazing incidence): on a narrow view the lowest beam's rings on near bodies and walls outnumber
+// a floor seen only far away. A voxel is one surface patch (at most 2r across) at any range, so a
+// 0.25 m window entirely below the chosen level seen in more patches than that level's +-0.1 m
+// is the floor (the lowest such), and what the chosen level held stands on it.
+size_t lowest_level_in_more_patches(const VoxelSet& set, size_t bin, size_t bins) {
+    std::vector<int> patches(bins, 0);
+    for (const auto& v : set.voxels) {
+        if (v.mean.z() >= kFloorHigh || v.mean.z() < kFloorLow || v.dims().z() > 0.1f) continue;
+        ++patches[size_t((v.mean.z() - kFloorLow) / kFloorBin)];
+    }
+    const auto at = [&](long b) { return patches.begin() + b; };
+    const long lo = std::max(0L, long(bin) - 2), hi = std::min(long(bins), long(bin) + 3);
+    const int chosen = std::accumulate(at(lo), at(hi), 0);
+    for (long b = 0; b + 5 <= lo; ++b)
+        if (std::accumulate(at(b), at(b + 5), 0) > chosen)
+            return size_t(std::max_element(at(b), at(b + 5)) - patches.begin());
+    return bin;
+}
+
 }  // namespace
 
 void window_neighbours(const ScanPoints& scan, const ScanGeometry& geom, int seed, float radius,
@@ -146,7 +169,7 @@ float estimate_floor_z(const VoxelSet& set, const VoxelParams& params) {
     // and legs end on it, nothing is below it. Far floor voxels are single-beam lines without a
     // normal, so every voxel's points count, not only the flat ones.
     (void)params;
-    constexpr float kBin = 0.05f, kLow = -6.f, kHigh = -0.3f;
+    constexpr float kBin = kFloorBin, kLow = kFloorLow, kHigh = kFloorHigh;
     std::vector<int> hist(size_t((kHigh - kLow) / kBin) + 1, 0);
     for (const auto& v : set.voxels) {
         if (v.mean.z() >= kHigh || v.mean.z() < kLow) continue;
@@ -170,6 +193,7 @@ float estimate_floor_z(const VoxelSet& set, const VoxelParams& params) {
                 break;
             }
     }
+    bin = lowest_level_in_more_patches(set, bin, hist.size());
     // Points-weighted mean height of the near-horizontal voxels around that bin.
     double s = 0, c = 0;
     for (const auto& v : set.voxels) {

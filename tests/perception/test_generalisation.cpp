@@ -192,3 +192,22 @@ TEST_CASE("the clipped-height rule asks for the band the view shows at the objec
     o.centroid = Eigen::Vector3f(2.6f, 0.f, -0.4f);
     CHECK(perception::clipped_min_height(o, p, g) == Approx(p.min_height_clipped));
 }
+
+TEST_CASE("narrow view: the floor seen only far away in grazing lines is the floor",
+          "[perception][generalisation][sim]") {
+    // sim --random 10: an OS-2-128 1.996 m high on a corridor's end wall, tilted 2.6 degrees
+    // (levelled). Its lowest beam meets the floor beyond 10 m, a carpet returning 41 points in 31
+    // voxels there, while its rings on the near walls and on bodies hold hundreds: counted by
+    // points the floor came out at -0.67 m, 1.3 m too high (every walker's legs ground). Counted
+    // by surface patches the far floor is the larger level. The other tuning scenes (all but 4,
+    // whose floor is out of view: the lowest beam meets it beyond the room) keep their floor.
+    for (int seed = 1; seed <= 12; ++seed) {
+        if (seed == 4) continue;
+        sim::Scenario scenario = sim::random_scenario(uint64_t(seed));
+        const double truth = -scenario.sensor.height;
+        SceneRun run(std::move(scenario), perception::preset_params("default"));
+        run.step(0);
+        INFO("seed " << seed << ": floor " << run.pipe.floor_z() << " m, truth " << truth);
+        CHECK(std::fabs(run.pipe.floor_z() - truth) < 0.05);
+    }
+}

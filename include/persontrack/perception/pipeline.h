@@ -24,6 +24,9 @@ public:
     void set_params(const PipelineParams& params);
     // Forgets background and tracks (sensor restart).
     void reset();
+    // The floor's height (perception frame, m) read at the model's creation scan (NaN: no
+    // floor found, 0 before that scan).
+    float floor_z() const;
 
 private:
     struct Impl;  // the modules and what they keep between scans (pipeline.cpp)
