@@ -112,8 +112,10 @@ struct Pipeline::Impl {
         out.sensor_time_ns = raw.sensor_time_ns;
         if (!has_image(raw)) return out;
         if (scene.geom.valid() && (scene.geom.w != raw.w || scene.geom.h != raw.h))
-            forget();                          // another lidar mode
-        if (view_moves(raw, out)) return out;  // no tracks until the view is still again
+            forget();  // another lidar mode
+        const bool moving = view_moves(raw, out);
+        out.timings.view_motion = total.lap();
+        if (moving) return out;  // no tracks until the view is still again
         const ScanPoints& scan_in = without_mixed_pixels(raw);
         const bool create = background.needs_creation();
         if (create) choose_frame(scan_in);
@@ -124,14 +126,17 @@ struct Pipeline::Impl {
         tracker.skip_scans(frames.missed_before(scan.frame_id));  // lost scans are missed ones
         const std::vector<uint32_t> object_track = track(scan, found.objects, out);
         keep_background(scan, found, object_track, out);
+        Stopwatch upkeep;
+        keep_unmoved_tracks(scan, found, object_track, out);
         report_in_frame(out);
+        out.timings.upkeep = upkeep.lap();
 
         out.background_ready = background.ready();
         out.background_voxels = background.size();
         if (params.debug)
             fill_debug(scan, found.moving.flags, found.voxels, found.objects, object_track,
                        out.debug);
-        out.timings.total = total.lap();
+        out.timings.total = out.timings.view_motion + total.lap();
         return out;
     }
 
@@ -320,14 +325,19 @@ struct Pipeline::Impl {
         return object_track;
     }
 
-    // Adaptive background: what stays put and is no person joins the model, and so do the
-    // "persons" that appeared where they stand; new tracks are reported once they moved.
+    // Adaptive background: what stays put and is no person joins the model.
     void keep_background(const ScanPoints& scan, const Detection& found,
                          const std::vector<uint32_t>& object_track, FrameResult& out) {
         Stopwatch stage;
         background.absorb_static(scan, scene.geom, found.voxels, found.objects, object_track,
                                  tracker.tracks());
         out.timings.background += stage.lap();
+    }
+
+    // The "persons" that appeared where they stand join the model too; new tracks are reported
+    // once they moved.
+    void keep_unmoved_tracks(const ScanPoints& scan, const Detection& found,
+                             const std::vector<uint32_t>& object_track, FrameResult& out) {
         for (uint32_t id : background.absorb_unmoved_tracks(
                  scan, scene.geom, found.voxels, found.objects, object_track, tracker.tracks()))
             tracker.drop(id);

@@ -205,3 +205,21 @@ TEST_CASE("reset forgets the model and presets are named", "[perception][pipelin
     CHECK_THROWS_AS(preset_params("nonsense"), std::invalid_argument);
     CHECK(preset_params("paper").tracker.assignment == Assignment::Gnn);
 }
+
+TEST_CASE("every part of a scan's time is inside the total", "[perception][pipeline]") {
+    // The view-motion check and the upkeep after tracking have their own timers; with the
+    // detection stages they are parts of the total, so what bench reports outside them is >= 0.
+    auto p = preset_params("default");
+    p.background.calibration_scans = 0;
+    Pipeline pipe(p);
+    pipe.process(office_scan({}, 0));
+    const Walker w{1.5f, -2.f, 1.0f, 0.6f};
+    for (int f = 1; f < 4; ++f) {
+        const StageTimings t = pipe.process(office_scan({w.at(f)}, f)).timings;
+        CHECK(t.view_motion > 0);
+        CHECK(t.upkeep >= 0);
+        const double stages = t.view_motion + t.voxelize + t.background + t.segmentation +
+                              t.classification + t.tracking + t.upkeep;
+        CHECK(stages <= t.total + 1e-9);
+    }
+}

@@ -37,6 +37,8 @@ struct Tilt {
 struct StageTimings {  // milliseconds
     double voxelize = 0, background = 0, segmentation = 0, classification = 0, tracking = 0,
            total = 0;
+    double view_motion = 0;  // the view-motion check on the whole range image, before the stages
+    double upkeep = 0;       // after tracking: unmoved tracks into the model, held tracks, frame
     double background_build = 0;      // model creation/calibration work in this scan (0 afterwards)
     double background_build_cpu = 0;  // the creation's CPU time on its thread (first scan only)
 };

@@ -129,9 +129,16 @@ int feed_pcap(const BenchCliOptions& c, float& period, const ScanSink& each) {
     return kExitOk;
 }
 
+double outside_stages(const perception::StageTimings& t) {
+    return t.total - (t.view_motion + t.voxelize + t.background + t.segmentation +
+                      t.classification + t.tracking + t.upkeep);
+}
+
 // Every stage's timings over the run; steady state only (model ready, no calibration work).
 struct BenchStats {
-    Series decode, voxelize, background, segmentation, classification, tracking, total, base;
+    Series decode, view_motion, voxelize, background, segmentation, classification, tracking,
+        upkeep, total, base;
+    Series other;  // the pipeline's time outside every stage timer
     double creation_ms = 0, calibration_ms = 0, wall_ms = 0;
     // The whole first scan through the pipeline (view reference, floor tilt search, geometry,
     // creation), wall and this thread's CPU time.
@@ -154,7 +161,10 @@ struct BenchStats {
             segmentation.v.push_back(r.timings.segmentation);
             classification.v.push_back(r.timings.classification);
             tracking.v.push_back(r.timings.tracking);
+            view_motion.v.push_back(r.timings.view_motion);
+            upkeep.v.push_back(r.timings.upkeep);
             total.v.push_back(r.timings.total);
+            other.v.push_back(outside_stages(r.timings));
         }
     }
     double fps() const { return wall_ms > 0 ? 1000.0 * frames / wall_ms : 0; }
@@ -203,11 +213,14 @@ struct Row {
 
 std::vector<Row> stage_rows(const BenchStats& b) {
     return {{"decode", &b.decode},
+            {"view_motion", &b.view_motion},
             {"voxelize", &b.voxelize},
             {"background", &b.background},
             {"segmentation", &b.segmentation},
             {"classification", &b.classification},
-            {"tracking", &b.tracking}};
+            {"tracking", &b.tracking},
+            {"upkeep", &b.upkeep},
+            {"other", &b.other}};
 }
 
 // The part of the first scan's creation spent building the model from the classified voxels.
