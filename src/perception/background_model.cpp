@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "persontrack/perception/background_scan.h"
 #include "persontrack/perception/person_column.h"
 
 namespace persontrack::perception {
@@ -68,8 +69,15 @@ void BackgroundModel::add(const ScanPoints& scan, const ScanGeometry& geom, cons
     for (size_t i = voxels_.size() - which.size(); i < voxels_.size(); ++i)
         cover(geom, i, rho, nullptr);
     through_.assign(voxels_.size(), 0);
-    seen_.assign(voxels_.size(), 0);
+    count_owned();
     streak_.resize(voxels_.size(), 0);
+}
+
+// A voxel's pixels only change when voxels join or retire: counted then, not every scan.
+void BackgroundModel::count_owned() {
+    seen_.assign(voxels_.size(), 0);
+    for (const int32_t v : owner_)
+        if (v >= 0) ++seen_[size_t(v)];
 }
 
 void BackgroundModel::cover(const ScanGeometry& geom, size_t i, float rho,
@@ -148,15 +156,9 @@ int BackgroundModel::retire_see_through(const ScanPoints& scan, const ScanGeomet
                                         const BackgroundParams& bp, const VoxelParams& vp) {
     if (owner_.size() != size_t(scan.w) * scan.h) return 0;
     std::fill(through_.begin(), through_.end(), 0);
-    std::fill(seen_.begin(), seen_.end(), 0);
     const size_t n = owner_.size();
-    for (size_t p = 0; p < n; ++p) {
-        const int v = owner_[p];
-        if (v < 0) continue;
-        const float r = scan.range_m[p];
-        ++seen_[v];
-        if (r == 0.f || r > owner_range_[p] + bp.see_through_margin) ++through_[v];
-    }
+    count_see_through(scan.range_m.data(), owner_.data(), owner_range_.data(), n,
+                      bp.see_through_margin, through_.data());
     int retired = 0;
     std::vector<size_t> newly_retired;
     for (size_t v = 0; v < voxels_.size(); ++v) {
@@ -180,6 +182,7 @@ int BackgroundModel::retire_see_through(const ScanPoints& scan, const ScanGeomet
                 owner_[p] = -1;
                 owner_range_[p] = 0.f;
             }
+        count_owned();
         rebuild_around(geom, newly_retired, bp.radius_factor * vp.radius);
     }
     return retired;
@@ -287,15 +290,8 @@ void AdaptiveBackground::count_static(const ScanPoints& scan, const std::vector<
         prev_range_.assign(n, 0.f);
         static_scans_.assign(n, 0);
     }
-    const float tol = bp_.absorb_tolerance;
-    for (size_t p = 0; p < n; ++p) {
-        const float r = scan.range_m[p];
-        if (moving[p] && std::fabs(r - prev_range_[p]) <= tol)
-            static_scans_[p] = uint8_t(std::min(255, static_scans_[p] + 1));
-        else
-            static_scans_[p] = 0;
-        prev_range_[p] = r;
-    }
+    count_static_scans(scan.range_m.data(), moving.data(), n, bp_.absorb_tolerance,
+                       prev_range_.data(), static_scans_.data());
 }
 
 void AdaptiveBackground::absorb_static(const ScanPoints& scan, const ScanGeometry& geom,

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "persontrack/perception/background_scan.h"
+
 namespace persontrack::perception {
 
 namespace {
@@ -45,12 +47,8 @@ MovingPoints detect_moving(const ScanPoints& scan, const ScanGeometry& geom,
     const size_t n = size_t(scan.w) * scan.h;
     MovingPoints m;
     m.flags.assign(n, 0);
-    for (size_t px = 0; px < n; ++px) {
-        const float r = scan.range_m[px];
-        if (r < p.voxel.min_range || model.is_background(int(px), r)) continue;
-        m.pixels.push_back(int(px));
-        m.flags[px] = 1;
-    }
+    find_moving_pixels(scan.range_m.data(), model.slots(), n, p.voxel.min_range, m.flags.data(),
+                       m.pixels);
     for (const auto& roi : rois) add_roi(scan, geom, model, roi, p, m);
     return m;
 }

@@ -38,6 +38,7 @@ public:
     // Recomputes every per-pixel range interval: a pixel's ray is static where it passes within
     // radius_factor * r of a live background voxel centre.
     void rebuild(const ScanGeometry& geom, const BackgroundParams& bp, const VoxelParams& vp);
+    const RangeSlot* slots() const { return slots_.data(); }  // w * h, once the model is made
     // True if a return at `range` on pixel p lies within 2r of some background voxel (Alg. 2).
     bool is_background(int p, float range) const {
         const RangeSlot& s = slots_[size_t(p)];
@@ -56,14 +57,16 @@ public:
 private:
     // Adds voxel i's intervals to the pixels of its window (only to marked ones if mark given).
     void cover(const ScanGeometry& geom, size_t i, float rho, const std::vector<uint8_t>* mark);
+    void count_owned();  // seen_: per voxel, the pixels it owns
     // Recomputes the pixels around the given (retired) voxels from the live voxels near them.
     void rebuild_around(const ScanGeometry& geom, const std::vector<size_t>& changed, float rho);
 
     std::vector<BackgroundVoxel> voxels_;
     std::vector<RangeSlot> slots_;
-    std::vector<int32_t> owner_;            // per pixel: background voxel whose member it was, -1
-    std::vector<float> owner_range_;        // per pixel: its range then
-    std::vector<uint16_t> through_, seen_;  // per voxel counts in the current scan
+    std::vector<int32_t> owner_;      // per pixel: background voxel whose member it was, -1
+    std::vector<float> owner_range_;  // per pixel: its range then
+    std::vector<uint16_t> through_;   // per voxel: pixels seen through in the current scan
+    std::vector<uint16_t> seen_;      // per voxel: pixels it owns (count_owned)
     std::vector<uint8_t> streak_;
     std::vector<int> seeds_;                    // per voxel: the centre pixel
     std::vector<float> dir_x_, dir_y_, dir_z_;  // pixel rays of the sensor
