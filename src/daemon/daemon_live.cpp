@@ -162,11 +162,13 @@ void LiveView::frame(const perception::FrameResult& r, const perception::ScanPoi
     output::add(timings_.pipeline, processing_s);
     output::add(timings_.latency, latency_ms * 1e-3);
     const perception::StageTimings& st = r.timings;
-    const std::pair<const char*, double> stages[] = {{"voxelize", st.voxelize},
+    const std::pair<const char*, double> stages[] = {{"view_motion", st.view_motion},
+                                                     {"voxelize", st.voxelize},
                                                      {"background", st.background},
                                                      {"segmentation", st.segmentation},
                                                      {"classification", st.classification},
-                                                     {"tracking", st.tracking}};
+                                                     {"tracking", st.tracking},
+                                                     {"upkeep", st.upkeep}};
     for (const auto& [name, ms] : stages) output::add(timings_.stages[name], ms * 1e-3);
     update_trails(r);
     const auto now = Clock::now();

@@ -138,7 +138,8 @@ LiveTimings make_live_timings() {
     LiveTimings t;
     t.pipeline = output::make_histogram(bounds);
     t.latency = output::make_histogram(bounds);
-    for (const char* s : {"voxelize", "background", "segmentation", "classification", "tracking"})
+    for (const char* s : {"view_motion", "voxelize", "background", "segmentation", "classification",
+                          "tracking", "upkeep"})
         t.stages[s] = output::make_histogram(bounds);
     return t;
 }

@@ -111,6 +111,7 @@ TEST_CASE("live view: the page, /metrics by promtool, 404, 400, 405, all counted
     CHECK(metric(text, "persontrack_pipeline_seconds_bucket{le=\"+Inf\"}") ==
           metric(text, "persontrack_pipeline_seconds_count"));
     CHECK(metric(text, "persontrack_stage_seconds_count{stage=\"tracking\"}") > 20);
+    CHECK(metric(text, "persontrack_stage_seconds_count{stage=\"view_motion\"}") > 20);
     CHECK(metric(text, "persontrack_zone_occupancy{zone=\"south\",kind=\"count\"}") >= 0);
     CHECK(metric(text, "persontrack_zone_entries_total{zone=\"aisle\",kind=\"line\"}") >= 0);
     CHECK(metric(text, "persontrack_http_not_found_total") == 1);
