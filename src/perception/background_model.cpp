@@ -212,12 +212,18 @@ void AdaptiveBackground::forget() {
     track_origins_.clear();
     prev_range_.clear();
     static_scans_.clear();
+    shadow_range_.clear();
+    shadow_seen_.clear();
+    covered_scans_.clear();
 }
 
 void AdaptiveBackground::create(const ScanPoints& scan, const ScanGeometry& geom,
                                 const VoxelSet& voxels, const std::vector<Object>& objects) {
     model_.clear();
     person_memory_.clear();
+    shadow_range_.clear();
+    shadow_seen_.clear();
+    covered_scans_.clear();
     add_non_person_voxels(scan, geom, voxels, objects, nullptr);
     calibration_left_ = bp_.calibration_scans;
     phase_ = calibration_left_ > 0 ? Phase::Calibrate : Phase::Ready;
@@ -275,12 +281,49 @@ void AdaptiveBackground::add_non_person_voxels(const ScanPoints& scan, const Sca
     std::vector<int> which;
     for (size_t i = 0; i < voxels.voxels.size(); ++i)
         if (!keep_out[i]) which.push_back(int(i));
+    note_shadow(scan, voxels, keep_out);
     model_.add(scan, geom, voxels, which, bp_, vp_);
+}
+
+void AdaptiveBackground::note_shadow(const ScanPoints& scan, const VoxelSet& voxels,
+                                     const std::vector<char>& keep_out) {
+    const size_t n = size_t(scan.w) * scan.h;
+    if (shadow_range_.size() != n) shadow_range_.assign(n, 0.f);
+    for (size_t i = 0; i < voxels.voxels.size(); ++i) {
+        if (!keep_out[i]) continue;
+        const SuperVoxel& v = voxels.voxels[i];
+        for (int k = 0; k < v.count; ++k) {
+            const int p = voxels.members[size_t(v.first + k)];
+            if (shadow_range_[size_t(p)] == 0.f) shadow_range_[size_t(p)] = scan.range_m[p];
+        }
+    }
 }
 
 void AdaptiveBackground::retire_see_through(const ScanPoints& scan, const ScanGeometry& geom) {
     if (phase_ == Phase::Ready && bp_.retire_see_through)
         model_.retire_see_through(scan, geom, bp_, vp_);
+}
+
+// A surface revealed behind a start-up person that the model's neighbouring voxels already cover
+// never moves, so it never joins the model, and without a surface of its own each track's ROI
+// passing by hands it to segmentation as a person-sized object (issue 16, the crowd's pillar).
+// Its return, seen at one range for absorb_static_scans scans outside every ROI (what passes in
+// front does not count against it: the surface behind is hidden, not gone), becomes the pixel's
+// surface, which the ROIs skip.
+void AdaptiveBackground::fill_shadow(int p, float r, bool moving) {
+    const size_t i = size_t(p);
+    // Moving here: inside a ROI, a track's (a person still standing there is one).
+    if (r <= 0 || moving || !model_.is_background(p, r)) return;
+    // Within a voxel radius: the surface is known to that, as the model's voxels know it.
+    if (std::fabs(r - shadow_seen_[i]) <= vp_.radius) {
+        covered_scans_[i] = uint8_t(std::min(255, covered_scans_[i] + 1));
+    } else if (r > shadow_seen_[i]) {  // farther: the earlier range was something in front
+        shadow_seen_[i] = r;
+        covered_scans_[i] = 1;
+    }
+    if (covered_scans_[i] < bp_.absorb_static_scans) return;
+    model_.set_surface(p, shadow_seen_[i]);
+    shadow_range_[i] = 0;
 }
 
 void AdaptiveBackground::count_static(const ScanPoints& scan, const std::vector<uint8_t>& moving) {
@@ -292,6 +335,11 @@ void AdaptiveBackground::count_static(const ScanPoints& scan, const std::vector<
     }
     count_static_scans(scan.range_m.data(), moving.data(), n, bp_.absorb_tolerance,
                        prev_range_.data(), static_scans_.data());
+    if (shadow_range_.size() != n) shadow_range_.assign(n, 0.f);
+    if (shadow_seen_.size() != n) shadow_seen_.assign(n, 0.f);
+    if (covered_scans_.size() != n) covered_scans_.assign(n, 0);
+    for (size_t p = 0; p < n; ++p)
+        if (shadow_range_[p] > 0) fill_shadow(int(p), scan.range_m[p], moving[p] != 0);
 }
 
 void AdaptiveBackground::absorb_static(const ScanPoints& scan, const ScanGeometry& geom,

@@ -48,6 +48,11 @@ public:
     float surface_range(int p) const {
         return owner_range_.empty() ? 0.f : owner_range_[size_t(p)];
     }
+    // Gives pixel p, which has no surface, `range` as its surface (it joins no voxel).
+    void set_surface(int p, float range) {
+        if (size_t(p) < owner_range_.size() && owner_[size_t(p)] < 0)
+            owner_range_[size_t(p)] = range;
+    }
     // Counts pixels now seen through (longer range or no return) per voxel and retires voxels seen
     // through for bp.retire_scans scans in a row. Returns how many were retired (model rebuilt).
     int retire_see_through(const ScanPoints& scan, const ScanGeometry& geom,
@@ -101,7 +106,9 @@ public:
                    const std::vector<Object>& objects, const std::vector<Track>& tracks);
     // Retires voxels the sensor now sees through (when ready and enabled).
     void retire_see_through(const ScanPoints& scan, const ScanGeometry& geom);
-    // Counts per pixel the scans a moving return stayed put (moving: per-pixel flags).
+    // Counts per pixel the scans a moving return stayed put (moving: per-pixel flags); a covered
+    // return behind what a kept-out object hid at creation, seen that long outside every ROI,
+    // becomes that pixel's surface (fill_shadow).
     void count_static(const ScanPoints& scan, const std::vector<uint8_t>& moving);
     // Voxels that stayed put for absorb_static_scans and belong to no person or track join the
     // model (walls revealed from a start-up shadow, moved furniture). object_track: per object,
@@ -127,6 +134,11 @@ private:
     void add_non_person_voxels(const ScanPoints& scan, const ScanGeometry& geom,
                                const VoxelSet& voxels, const std::vector<Object>& objects,
                                const std::vector<Track>* near_tracks);
+    // Pixel p of a start-up shadow returns r: once it stays, r is its surface.
+    void fill_shadow(int p, float r, bool moving);
+    // Remembers the ranges of the kept-out voxels' pixels: what lies behind them is unseen.
+    void note_shadow(const ScanPoints& scan, const VoxelSet& voxels,
+                     const std::vector<char>& keep_out);
 
     BackgroundParams bp_;
     VoxelParams vp_;
@@ -137,7 +149,10 @@ private:
     int calibration_left_ = 0;
     std::vector<Eigen::Vector3f> person_memory_;  // person centroids seen while building
     std::vector<float> prev_range_;               // last scan's ranges, for the static counters
-    std::vector<uint8_t> static_scans_;  // per pixel: scans it has been moving but unchanged
+    std::vector<uint8_t> static_scans_;   // per pixel: scans it has been moving but unchanged
+    std::vector<uint8_t> covered_scans_;  // per shadow pixel: scans seen at shadow_seen_
+    std::vector<float> shadow_seen_;      // per shadow pixel: the farthest covered range seen
+    std::vector<float> shadow_range_;  // per pixel: range of a kept-out object on it, until filled
     std::unordered_map<uint32_t, TrackOrigin> track_origins_;  // where each track appeared
 };
 
