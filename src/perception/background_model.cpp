@@ -312,8 +312,9 @@ void AdaptiveBackground::retire_see_through(const ScanPoints& scan, const ScanGe
 // surface, which the ROIs skip.
 void AdaptiveBackground::fill_shadow(int p, float r, bool moving) {
     const size_t i = size_t(p);
-    // Moving here: inside a ROI, a track's (a person still standing there is one).
-    if (r <= 0 || moving || !model_.is_background(p, r)) return;
+    // Only what lies behind the kept-out object was hidden by it: at its range, or nearer, it may
+    // be that person, back. Moving here: inside a ROI, a track's.
+    if (moving || r <= shadow_range_[i] + vp_.radius || !model_.is_background(p, r)) return;
     // Within a voxel radius: the surface is known to that, as the model's voxels know it.
     if (std::fabs(r - shadow_seen_[i]) <= vp_.radius) {
         covered_scans_[i] = uint8_t(std::min(255, covered_scans_[i] + 1));

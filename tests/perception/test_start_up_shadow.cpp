@@ -36,7 +36,7 @@ TEST_CASE("a covered surface revealed behind a start-up person is not handed ove
           "[perception][background]") {
     // The model is made with the person in front of the pillar; then the person is gone for
     // 1.5 s (no ROI near: nothing moves). A track's ROI 0.6 m in front of the pillar must then
-    // hand over none of the pillar's returns that the model covers.
+    // hand over none of the pillar returns the person hid that the model covers.
     auto p = preset_params("default");
     p.background.calibration_scans = 0;
     const ScanPoints first = pillar_scan(true, 1);
@@ -60,6 +60,7 @@ TEST_CASE("a covered surface revealed behind a start-up person is not handed ove
     int covered_without_surface = 0;
     for (size_t px = 0; px < after.range_m.size(); ++px)
         covered_without_surface += on_pillar(after, px) &&
+                                   first.range_m[px] < after.range_m[px] - 0.2f &&
                                    bg.model().is_background(int(px), after.range_m[px]) &&
                                    bg.model().surface_range(int(px)) == 0.f;
     REQUIRE(covered_without_surface >= 10);
@@ -73,10 +74,13 @@ TEST_CASE("a covered surface revealed behind a start-up person is not handed ove
     const MovingPoints m = detect_moving(scan, geom, bg.model(), {roi}, p);
     int handed_over = 0, covered = 0;
     for (size_t px = 0; px < scan.range_m.size(); ++px) {
-        if (!on_pillar(scan, px) || !bg.model().is_background(int(px), scan.range_m[px])) continue;
+        // What the person hid: pillar returns now, the person's then (nearer by more than 0.2 m).
+        const bool hidden = first.range_m[px] > 0 && first.range_m[px] < scan.range_m[px] - 0.2f;
+        if (!on_pillar(scan, px) || !hidden || !bg.model().is_background(int(px), scan.range_m[px]))
+            continue;
         ++covered;
         handed_over += m.flags[px];
     }
-    CHECK(covered >= 100);
+    CHECK(covered >= 50);
     CHECK(handed_over == 0);
 }
