@@ -74,9 +74,12 @@ StreamGate::Verdict StreamGate::offer(const uint8_t* packet, const PacketSummary
             return Verdict::Duplicate;
         if (extends(r, s)) run = &r;
     }
-    if (run == nullptr) {  // a new run in the least recently touched slot
-        run = &*std::min_element(runs_.begin(), runs_.end(),
-                                 [](const Run& a, const Run& b) { return a.touched < b.touched; });
+    // A new run in the shortest run's slot, the least recently touched of those: forged packets
+    // agree with nothing, so a burst of them replaces one another, not a real stream's run.
+    if (run == nullptr) {
+        run = &*std::min_element(runs_.begin(), runs_.end(), [](const Run& a, const Run& b) {
+            return a.n != b.n ? a.n < b.n : a.touched < b.touched;
+        });
         run->n = 0;
     }
     put(*run, packet, s);

@@ -227,6 +227,36 @@ TEST_CASE("a restart is believed after a short run of agreeing packets",
     CHECK(out.valid_columns == 512);  // whole: no packet of the new stream was lost
 }
 
+TEST_CASE("a stream's first packets survive a burst of forged ones before it is believed",
+          "[packet_check][batcher]") {
+    // Before the stream is anchored each packet that extends no run starts one; a burst of more
+    // forged packets than there are runs (a flood while the sender is descheduled) evicted the
+    // real stream's two-packet run and lost its packets (a flake of the sensor-junk test).
+    ScanBatcher b(sensor(LidarProfile::Legacy));
+    const PacketFormat& pf = b.format();
+    LidarScan out;
+    int scans = 0;
+    auto feed = [&](const std::vector<uint8_t>& pk) { scans += b.add(pk.data(), pk.size(), out); };
+    auto first = frame(pf, 100);
+    feed(first[0]);
+    feed(first[1]);
+    constexpr int kForged = 3 * StreamGate::kRuns / 2;
+    PacketSpec s;
+    s.frame_seq = 100;  // the real frame's time, each claiming a frame of its own
+    for (int k = 0; k < kForged; ++k) {
+        s.frame_id = uint16_t(2000 + 10 * k);
+        s.first_col = 16 * (k % 32);
+        feed(build_packet(pf, s));
+    }
+    for (size_t i = 2; i < first.size(); ++i) feed(first[i]);
+    for (const auto& pk : frame(pf, 101)) feed(pk);
+    const auto& c = b.counters();
+    CHECK(c.complete_scans == 2);  // 100 and 101, whole
+    CHECK(c.incomplete_scans == 0);
+    CHECK(scans == 2);
+    CHECK(reject_count(c, PacketReject::Stream) == uint64_t(kForged));
+}
+
 TEST_CASE("a one-packet capture still decodes at flush", "[packet_check][batcher]") {
     ScanBatcher b(sensor(LidarProfile::RNG15_RFL8_NIR8));
     auto pk = frame(b.format(), 4);

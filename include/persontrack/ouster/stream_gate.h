@@ -17,7 +17,7 @@ namespace persontrack::ouster {
 class StreamGate {
 public:
     static constexpr int kConfirmPackets = 4;  // agreeing packets that make a run believed
-    static constexpr int kRuns = 8;            // runs held at once (LRU): a restart amid junk
+    static constexpr int kRuns = 8;            // runs held at once: a restart amid junk
     // Frames behind the stream a packet may be and still follow it (late); further back is a
     // restart even when its time fits (a rebooted sensor's clock and ids start over alike).
     static constexpr int kLateFrames = 10;
