@@ -7,13 +7,12 @@
 //   build/bench_background --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
 #include "../support/previous_background_cover.h"
 #include "../support/previous_floor_up.h"
+#include "../support/two_persons_on.h"
 #include "persontrack/perception/background_cover.h"
 #include "persontrack/perception/level_frame.h"
 #include "persontrack/perception/params.h"
@@ -36,14 +35,7 @@ struct Scene {
     PipelineParams params = preset_params("default");
 
     Scene(const char* model, const char* mode) {
-        const std::string path = std::string(PT_SOURCE_DIR) + "/tools/scenarios/two-persons.yaml";
-        std::ifstream in(path);
-        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        const std::string from = "  lidar_mode: 1024x10\n  profile: LEGACY\n";
-        text.replace(text.find(from), from.size(),
-                     std::string("  metadata: builtin:") + model + "\n  lidar_mode: " + mode +
-                         "\n  profile: RNG19_RFL8_SIG16_NIR16\n");
-        sim::Simulator s(sim::parse_scenario(text, path), 1);
+        sim::Simulator s(pt_test::two_persons_on(PT_SOURCE_DIR, model, mode), 1);
         params.frame_period_s = float(s.frame_period_s());
         sim::SimFrame f;
         s.frame(0, f);

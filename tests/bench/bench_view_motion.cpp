@@ -5,12 +5,11 @@
 //   build/bench_view_motion --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
 #include "../support/previous_view_compare.h"
+#include "../support/two_persons_on.h"
 #include "persontrack/perception/point_lut.h"
 #include "persontrack/perception/scan_points.h"
 #include "persontrack/perception/view_compare.h"
@@ -26,14 +25,7 @@ struct Frames {
     std::vector<float> first, second;
 
     Frames(const char* model, const char* mode) {
-        const std::string path = std::string(PT_SOURCE_DIR) + "/tools/scenarios/two-persons.yaml";
-        std::ifstream in(path);
-        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        const std::string from = "  lidar_mode: 1024x10\n  profile: LEGACY\n";
-        text.replace(text.find(from), from.size(),
-                     std::string("  metadata: builtin:") + model + "\n  lidar_mode: " + mode +
-                         "\n  profile: RNG19_RFL8_SIG16_NIR16\n");
-        sim::Simulator s(sim::parse_scenario(text, path), 1);
+        sim::Simulator s(pt_test::two_persons_on(PT_SOURCE_DIR, model, mode), 1);
         const PointLut lut = make_point_lut(s.info());
         sim::SimFrame f;
         ScanPoints points;

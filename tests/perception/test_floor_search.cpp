@@ -16,6 +16,7 @@
 #include "persontrack/sim/simulator.h"
 #include "support/paths.h"
 #include "support/previous_floor_up.h"
+#include "support/real_scans.h"
 
 using namespace persontrack;
 using namespace persontrack::perception;
@@ -91,19 +92,6 @@ TEST_CASE("floor search: real captures give the previous search's answer, bit fo
     for (const char* base : {"OS-1-32-G_v2.1.1_1024x10", "OS-2-128-U1_v2.3.0_1024x10",
                              "OS-0-128-U1_v2.3.0_1024x10", "OS-2-32-U0_v2.0.0_1024x10"}) {
         INFO(base);
-        const auto dir = pt_test::samples_dir();
-        const auto info = ouster::load_metadata((dir / (std::string(base) + ".json")).string());
-        const PointLut lut = make_point_lut(info);
-        bool got = false;
-        io::CaptureCallbacks cb;
-        cb.on_scan = [&](const ouster::LidarScan& scan) {
-            ScanPoints points;
-            make_scan_points(scan, lut, points);
-            check_scan(points);
-            got = true;
-            return false;
-        };
-        io::decode_capture((dir / (std::string(base) + ".pcap")).string(), info, cb);
-        REQUIRE(got);
+        check_scan(pt_test::first_real_scan(base));
     }
 }
