@@ -49,7 +49,9 @@ RangeSlot random_slot(std::mt19937& rng, float centre) {
 }
 
 bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+    // An empty vector's data() may be null, which memcmp must not get (UBSan).
+    return a.size() == b.size() &&
+           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
 }
 
 const size_t kLengths[] = {0, 3, 17, 4099, 65541};

@@ -29,7 +29,9 @@ struct State {  // one ViewMotion's per-pixel arrays
 };
 
 bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+    // An empty vector's data() may be null, which memcmp must not get (UBSan).
+    return a.size() == b.size() &&
+           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
 }
 
 // Both kernels on the same scan from the same state; requires the same counts and arrays.
