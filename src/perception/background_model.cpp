@@ -212,18 +212,21 @@ void AdaptiveBackground::forget() {
     track_origins_.clear();
     prev_range_.clear();
     static_scans_.clear();
+    clear_shadow();
+}
+
+void AdaptiveBackground::clear_shadow() {
     shadow_range_.clear();
     shadow_seen_.clear();
     covered_scans_.clear();
+    shadow_pixels_.clear();
 }
 
 void AdaptiveBackground::create(const ScanPoints& scan, const ScanGeometry& geom,
                                 const VoxelSet& voxels, const std::vector<Object>& objects) {
     model_.clear();
     person_memory_.clear();
-    shadow_range_.clear();
-    shadow_seen_.clear();
-    covered_scans_.clear();
+    clear_shadow();
     add_non_person_voxels(scan, geom, voxels, objects, nullptr);
     calibration_left_ = bp_.calibration_scans;
     phase_ = calibration_left_ > 0 ? Phase::Calibrate : Phase::Ready;
@@ -288,13 +291,20 @@ void AdaptiveBackground::add_non_person_voxels(const ScanPoints& scan, const Sca
 void AdaptiveBackground::note_shadow(const ScanPoints& scan, const VoxelSet& voxels,
                                      const std::vector<char>& keep_out) {
     const size_t n = size_t(scan.w) * scan.h;
-    if (shadow_range_.size() != n) shadow_range_.assign(n, 0.f);
+    if (shadow_range_.size() != n) {
+        clear_shadow();
+        shadow_range_.assign(n, 0.f);
+        shadow_seen_.assign(n, 0.f);
+        covered_scans_.assign(n, 0);
+    }
     for (size_t i = 0; i < voxels.voxels.size(); ++i) {
         if (!keep_out[i]) continue;
         const SuperVoxel& v = voxels.voxels[i];
         for (int k = 0; k < v.count; ++k) {
             const int p = voxels.members[size_t(v.first + k)];
-            if (shadow_range_[size_t(p)] == 0.f) shadow_range_[size_t(p)] = scan.range_m[p];
+            if (shadow_range_[size_t(p)] != 0.f) continue;
+            shadow_range_[size_t(p)] = scan.range_m[p];
+            shadow_pixels_.push_back(p);
         }
     }
 }
@@ -336,11 +346,15 @@ void AdaptiveBackground::count_static(const ScanPoints& scan, const std::vector<
     }
     count_static_scans(scan.range_m.data(), moving.data(), n, bp_.absorb_tolerance,
                        prev_range_.data(), static_scans_.data());
-    if (shadow_range_.size() != n) shadow_range_.assign(n, 0.f);
-    if (shadow_seen_.size() != n) shadow_seen_.assign(n, 0.f);
-    if (covered_scans_.size() != n) covered_scans_.assign(n, 0);
-    for (size_t p = 0; p < n; ++p)
-        if (shadow_range_[p] > 0) fill_shadow(int(p), scan.range_m[p], moving[p] != 0);
+    if (shadow_range_.size() != n) {  // another image size: no shadow
+        clear_shadow();
+        return;
+    }
+    // Only the shadow's pixels (a few thousand), not the whole image; filled ones leave the list.
+    for (const int p : shadow_pixels_) fill_shadow(p, scan.range_m[size_t(p)], moving[size_t(p)]);
+    shadow_pixels_.erase(std::remove_if(shadow_pixels_.begin(), shadow_pixels_.end(),
+                                        [&](int p) { return shadow_range_[size_t(p)] == 0.f; }),
+                         shadow_pixels_.end());
 }
 
 void AdaptiveBackground::absorb_static(const ScanPoints& scan, const ScanGeometry& geom,

@@ -139,6 +139,7 @@ private:
     // Remembers the ranges of the kept-out voxels' pixels: what lies behind them is unseen.
     void note_shadow(const ScanPoints& scan, const VoxelSet& voxels,
                      const std::vector<char>& keep_out);
+    void clear_shadow();
 
     BackgroundParams bp_;
     VoxelParams vp_;
@@ -153,6 +154,7 @@ private:
     std::vector<uint8_t> covered_scans_;  // per shadow pixel: scans seen at shadow_seen_
     std::vector<float> shadow_seen_;      // per shadow pixel: the farthest covered range seen
     std::vector<float> shadow_range_;  // per pixel: range of a kept-out object on it, until filled
+    std::vector<int> shadow_pixels_;   // the pixels whose shadow_range_ is set
     std::unordered_map<uint32_t, TrackOrigin> track_origins_;  // where each track appeared
 };
 
